@@ -20,6 +20,7 @@
 namespace exo {
 
 class Registry;
+class TaskLibrary;  // src/hal/sim/task_library.hpp: the simulated subject's tasks
 
 /// Checks a whole profile for the running device (a scratch configure + validate),
 /// without touching the running one.
@@ -84,6 +85,23 @@ class Context {
   std::string start_wall_time;
   /// Path of the profile file the session started from.
   std::string profile_path;
+
+  // --- simulated subject and protocol state ----------------------------------
+  /// Task library of `sim task` and `trial` (null: none loaded; the commands refuse).
+  const TaskLibrary* tasks = nullptr;
+  /// Tasks started so far in this session (each draws its own seed from it).
+  uint64_t tasks_started = 0;
+  /// Subject set by `subject` ("" before): id, and the anthropometry in force.
+  std::string subject_id;
+  /// Condition set by `condition` ("" before).
+  std::string condition;
+  /// Protocol file being run by `run` and its SHA-256 (empty outside a run): they go
+  /// into the headers of recordings started meanwhile.
+  std::string protocol_path;
+  std::string protocol_sha256;
+  /// Trial position within the protocol run (`trial` numbers them; 0 outside a run).
+  int trial_index = 0;
+  int trial_count = 0;
 
  private:
   ControlLoop& loop_;

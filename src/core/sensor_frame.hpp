@@ -36,6 +36,13 @@ struct SensorFrame {
   double trunk_deg = 0.0;
   /// Flexos: trunk inclination rate from the back IMU, deg/s.
   double trunk_rate_dps = 0.0;
+  /// Simulator only (ground truth, not a sensor): the torque the subject's shoulder
+  /// supplies per arm, N·m (see ArmSample::effort_Nm); NaN when unknown (hardware).
+  std::array<double, kArmCount> effort_Nm{kUnknownEffort, kUnknownEffort};
+  /// Simulator only: the load each arm carries, kg (0 on hardware).
+  std::array<double, kArmCount> load_kg{};
+
+  static constexpr double kUnknownEffort = __builtin_nan("");
 };
 
 }  // namespace exo

@@ -16,6 +16,14 @@ struct Trace {
   std::vector<double> t_s;                          ///< strictly increasing, s
   std::array<std::vector<double>, kArmCount> theta_deg;      ///< empty if the arm is absent
   std::array<std::vector<double>, kArmCount> theta_dot_dps;  ///< empty unless given in the file
+  /// Elbow flexion per arm, deg (0 = straight); empty: straight. Task library only.
+  std::array<std::vector<double>, kArmCount> elbow_deg;
+  /// Load each arm carries, kg, held from one sample to the next (no interpolation);
+  /// empty: the simulator keeps the load it has. Task library only.
+  std::array<std::vector<double>, kArmCount> load_kg;
+  /// Trunk inclination, deg (Flexos simulator: bending); empty: the trunk keeps its
+  /// trajectory. Task library only.
+  std::vector<double> trunk_deg;
   /// Mark labels found in an NDJSON recording, with the time of each.
   std::vector<std::pair<double, std::string>> marks;
 

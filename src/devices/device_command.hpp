@@ -25,12 +25,16 @@ enum class CommandKind : uint8_t {
   kSimTrace,        ///< arms, trace (the trace's columns for each arm)
   kSimNoise,        ///< flag
   kSimTrunk,        ///< a = trunk inclination, deg (Flexos simulator: the subject bends)
+  kSimLoad,         ///< arms, a = load each arm carries, kg (until a trace with a load column)
   // Flexos device
   kEnable,          ///< flag: enable (true) or disable the motors
   kFeedForward,     ///< flag: velocity feed-forward on or off
   kCalibrateImu,    ///< value = averaging time, s
   // runtime
   kMark,            ///< label
+  kTrialStart,      ///< trial (an event only: the loop records when it took effect)
+  kTrialEnd,        ///< trial
+  kProtocol,        ///< value = ProtocolState, label, trial
   kStop,            ///< stop the loop at this tick
 };
 
@@ -48,6 +52,7 @@ struct LoopCommand {
   bool flag = false;
   const Trace* trace = nullptr;
   std::array<char, kMaxLabelBytes + 1> label{};
+  TrialInfo trial;  ///< kTrialStart, kTrialEnd, kProtocol
 };
 
 static_assert(std::is_trivially_copyable_v<LoopCommand>);

@@ -36,6 +36,13 @@ struct ArmSample {
   double gamma_rad = 0;       ///< Flexos: SEA deflection γ = θ − q, rad
   bool inhibited = false;     ///< Flexos: assistance inhibited (user bent down)
   bool enabled = false;       ///< Flexos: motor enabled
+
+  /// Simulated subject (both devices): the torque the subject's own shoulder supplies
+  /// to follow the task, N·m: arm and load gravity plus inertia minus the
+  /// exoskeleton's torque; positive = flexor effort, negative = extensor effort.
+  /// NaN (written as null) when the backend cannot know it (real hardware).
+  double effort_Nm = 0;
+  double load_kg = 0;         ///< simulated subject: load this arm carries, kg
 };
 
 /// Longest label of a `mark` (bytes, without the terminating NUL).
@@ -52,6 +59,21 @@ struct FlexosStatus {
   uint32_t calibrations = 0;      ///< calibration attempts finished (accepted or refused)
   /// "ok", or why the last attempt was refused (NUL-terminated).
   std::array<char, kMaxLabelBytes + 1> calibration_result{};
+};
+
+/// Longest subject, condition or task name in a trial event (bytes, without the NUL).
+inline constexpr int kMaxTrialNameBytes = 23;
+
+/// What a protocol trial is: carried by kTrialStart / kTrialEnd commands and events.
+/// Fixed-size (NUL-terminated names) so the loop copies it without allocating.
+struct TrialInfo {
+  std::array<char, kMaxTrialNameBytes + 1> subject{};    ///< pseudonymous subject id
+  std::array<char, kMaxTrialNameBytes + 1> condition{};  ///< condition name ("" when none)
+  std::array<char, kMaxTrialNameBytes + 1> task{};       ///< task name of the task library
+  int index = 0;        ///< 1-based trial number within the protocol run (0: not in one)
+  int count = 0;        ///< trials in the protocol run (0: not in one)
+  double load_kg = 0;   ///< load the subject handles, kg
+  double seconds = 0;   ///< planned trial duration, s
 };
 
 /// A sample record: the device state at one control tick.
@@ -78,7 +100,16 @@ enum class EventKind : uint8_t {
   kEnable = 4,        ///< Flexos: value 1 enabled, 0 disabled
   kFeedForward = 5,   ///< Flexos: value 1 on, 0 off
   kCalibration = 6,   ///< Flexos: values = trunk, left arm, right arm offsets (deg); label "ok" or the refusal
+  kTrialStart = 7,    ///< trial: what the trial is
+  kTrialEnd = 8,      ///< trial: the trial that ended
+  /// A protocol run: value = ProtocolState; label = protocol name (start, end) or
+  /// `FILE:LINE: message` of the step it stopped at (abort, interrupt); trial = the
+  /// trial in progress (index 0 when none).
+  kProtocol = 9,
 };
+
+/// State of a protocol run in a kProtocol event (its `value`).
+enum class ProtocolState : int { kStart = 0, kEnd = 1, kAbort = 2, kInterrupt = 3 };
 
 /// An event that happened at a tick (a mark, a mode change, ...).
 struct EventRecord {
@@ -91,6 +122,7 @@ struct EventRecord {
   int arm = -1;               ///< kLevel: 0 left, 1 right, -1 both
   double value = 0;           ///< kLevel: the level; kParam: the new value
   std::array<double, 3> values{};  ///< kCalibration: trunk, left, right offsets, deg
+  TrialInfo trial;            ///< kTrialStart, kTrialEnd, kProtocol
 };
 
 /// What travels through the telemetry ring.
