@@ -85,7 +85,7 @@ Status sim_trace(Context& c, std::span<const std::string_view> args) {
   command.arms = arms.value();
   command.trace = trace.get();
   if (Status s = c.send(command); !s) return s.prefixed("sim trace");
-  c.traces.push_back(std::move(trace));
+  c.keep_trace(std::move(trace), c.stamp());
   return Status::Ok();
 }
 

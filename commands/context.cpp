@@ -55,6 +55,17 @@ void Context::finish() {
   writer_.stop();
 }
 
+void Context::keep_trace(std::unique_ptr<Trace> trace, uint64_t apply_tick) {
+  traces_.push_back({apply_tick, std::move(trace)});
+  // A trace is unreachable once a later trace command has been applied: the loop has
+  // completed a tick at or after the later command's stamp.
+  const uint64_t completed = loop_.completed();
+  size_t first_needed = 0;
+  for (size_t i = 1; i < traces_.size(); ++i)
+    if (traces_[i].apply_tick < completed) first_needed = i;
+  traces_.erase(traces_.begin(), traces_.begin() + static_cast<std::ptrdiff_t>(first_needed));
+}
+
 std::vector<std::pair<std::string, double>> Context::calibration_values() const {
   if (profile_.device != "flexos") return {};
   const FlexosStatus status = loop_.status().sample.flexos;

@@ -70,8 +70,11 @@ class Context {
   Mode mode = Mode::kOff;
   /// Flexos: the motors as commanded (enable / disable).
   bool enabled = false;
-  /// Traces loaded by `sim trace`; kept for the whole session (the loop reads them).
-  std::vector<std::unique_ptr<Trace>> traces;
+  /// Keeps a trace the loop will read from `apply_tick` on, and frees the traces no
+  /// command can read any more (those followed by a later trace the loop has reached).
+  void keep_trace(std::unique_ptr<Trace> trace, uint64_t apply_tick);
+  /// Traces kept (`sim trace`, `sim task`), oldest first.
+  size_t traces_kept() const { return traces_.size(); }
   /// True while a telemetry stream writes to stdout: command output then goes to stderr.
   bool stdout_streaming = false;
   /// Where command output goes: stdout, or stderr while telemetry owns stdout.
@@ -110,6 +113,11 @@ class Context {
   Profile profile_;
   ProfileCheck check_;
   uint64_t seed_;
+  struct KeptTrace {
+    uint64_t apply_tick = 0;
+    std::unique_ptr<Trace> trace;
+  };
+  std::vector<KeptTrace> traces_;
   uint64_t timeline_ = 0;
   uint64_t lead_ticks_ = 0;
   bool finished_ = false;
