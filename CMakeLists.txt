@@ -58,7 +58,7 @@ exo_library(exo_devices     src/devices     exo_base exo_config exo_model exo_al
 exo_library(exo_hpulse      src/devices/hpulse exo_devices)
 exo_library(exo_flexos      src/devices/flexos exo_devices)
 exo_library(exo_hal         src/hal         exo_base)
-exo_library(exo_hal_sim     src/hal/sim     exo_hal exo_config)
+exo_library(exo_hal_sim     src/hal/sim     exo_hal exo_config exo_model)
 exo_library(exo_offline     src/offline     exo_algo exo_telemetry exo_config nlohmann_json::nlohmann_json)
 add_library(exo_core INTERFACE)
 target_link_libraries(exo_core INTERFACE exo_base exo_config exo_model exo_algo exo_telemetry

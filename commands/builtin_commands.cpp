@@ -9,7 +9,9 @@ namespace exo {
 void register_builtin_commands(Registry* registry, std::string_view device) {
   for (const CommandSpec* spec :
        {&kHelpCommand, &kQuitCommand, &kWaitCommand, &kMarkCommand, &kStatusCommand, &kLevelCommand, &kModeCommand,
-        &kGetCommand, &kSetCommand, &kParamsCommand, &kProfileCommand, &kSimCommand, &kTelemetryCommand}) {
+        &kGetCommand, &kSetCommand, &kParamsCommand, &kProfileCommand, &kSimCommand, &kTelemetryCommand,
+        &kSubjectCommand, &kConditionCommand, &kTrialCommand, &kStandCommand, &kRestCommand, &kPromptCommand,
+        &kRunCommand}) {
     if (!registry->add(*spec).ok()) std::abort();
   }
   if (device == "flexos")

@@ -25,6 +25,13 @@ extern const CommandSpec kDisableCommand;
 extern const CommandSpec kCalibrateCommand;
 extern const CommandSpec kFeedForwardCommand;
 extern const CommandSpec kArmTorqueCommand;  // cmd_arm_torque.cpp
+extern const CommandSpec kSubjectCommand;    // cmd_protocol.cpp
+extern const CommandSpec kConditionCommand;
+extern const CommandSpec kTrialCommand;
+extern const CommandSpec kStandCommand;
+extern const CommandSpec kRestCommand;
+extern const CommandSpec kPromptCommand;
+extern const CommandSpec kRunCommand;
 
 /// Registers the commands of a device ("hpulse" or "flexos"): the common ones and the
 /// device's own. Aborts on a duplicate (a programming error).
@@ -32,5 +39,10 @@ void register_builtin_commands(Registry* registry, std::string_view device);
 
 /// The exo::Context behind a CommandContext.
 Context& context_of(CommandContext& ctx);
+
+/// `telemetry start` (cmd_telemetry.cpp): `args` are `start` and its options. Returns
+/// the new stream's id; a file stream's header carries the subject and the protocol
+/// being run. Errors as the command's.
+Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view> args);
 
 }  // namespace exo

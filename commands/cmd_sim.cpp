@@ -1,13 +1,17 @@
-// sim hold|sine|trace|noise: what the simulated subject does.
+// sim hold|sine|trace|task|load|noise|trunk: what the simulated subject does.
+#include <algorithm>
+
 #include "commands/arg_parse.hpp"
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
+#include "commands/sim_task.hpp"
 #include "src/offline/trace_reader.hpp"
 
 namespace exo {
 namespace {
 
-constexpr std::string_view kSimWords[] = {"hold", "sine", "trace", "noise", "trunk"};
+constexpr std::string_view kSimWords[] = {"hold", "sine", "trace", "task", "load", "worn", "noise", "trunk"};
+constexpr std::string_view kTaskOptions[] = {"--seconds", "--load-kg"};
 constexpr std::string_view kArmWords[] = {"left", "right", "both"};
 
 struct AngleRange {
@@ -89,14 +93,70 @@ Status sim_trace(Context& c, std::span<const std::string_view> args) {
   return Status::Ok();
 }
 
-Status sim_noise(Context& c, std::span<const std::string_view> args) {
-  if (args.size() != 2) return Status::Error("sim noise: expected on or off");
-  Result<bool> on = parse_on_off(args[1], "sim noise");
+Status sim_task(Context& c, std::span<const std::string_view> args) {
+  if (args.size() < 2) return Status::Error("sim task: expected NAME [--seconds S] [--load-kg KG]");
+  if (c.tasks == nullptr) return Status::Error("sim task: no task library loaded");
+  SimTaskRequest request;
+  request.name = args[1];
+  request.seconds = sim_task_default_seconds(c, request.name);
+  if (request.seconds < 0) {
+    std::string names;
+    for (const std::string& name : sim_task_names(c)) names += (names.empty() ? "" : ", ") + name;
+    return Status::Error("sim task: unknown task '" + std::string(request.name) + "' (" + names + ")");
+  }
+  bool seen_seconds = false, seen_load = false;
+  for (size_t i = 2; i < args.size(); i += 2) {
+    const std::string_view option = args[i];
+    if (option != "--seconds" && option != "--load-kg")
+      return Status::Error("sim task: unknown option '" + std::string(option) + "' (--seconds or --load-kg)");
+    bool& seen = option == "--seconds" ? seen_seconds : seen_load;
+    if (seen) return Status::Error("sim task: " + std::string(option) + " given twice");
+    seen = true;
+    if (i + 1 >= args.size()) return Status::Error("sim task " + std::string(option) + ": expected a value");
+    const std::string what = "sim task " + std::string(option);
+    if (option == "--seconds") {
+      Result<double> seconds = parse_number(args[i + 1], what);
+      if (!seconds.ok()) return seconds.status();
+      if (seconds.value() <= 0) return Status::Error(what + ": must be positive");
+      request.seconds = seconds.value();
+    } else {
+      Result<double> load = parse_in_range(args[i + 1], what, 0.0, sim_task_max_load_kg(c), "kg");
+      if (!load.ok()) return load.status();
+      request.load_kg = load.value();
+    }
+  }
+  return start_sim_task(c, request);
+}
+
+Status sim_load(Context& c, std::span<const std::string_view> args) {
+  if (args.size() < 2) return Status::Error("sim load: expected KG [left|right|both]");
+  double max_kg = sim_task_max_load_kg(c);
+  if (max_kg < 0) {
+    const ProfileParam* limit = c.profile().find("subject.load_max_kg");
+    if (limit == nullptr) return Status::Error("sim load: no load limit (no task library loaded)");
+    max_kg = limit->value;
+  }
+  Result<double> load = parse_in_range(args[1], "sim load", 0.0, max_kg, "kg");
+  if (!load.ok()) return load.status();
+  Result<ArmMask> arms = optional_arms(args, 2, "sim load");
+  if (!arms.ok()) return arms.status();
+  LoopCommand command;
+  command.kind = CommandKind::kSimLoad;
+  command.arms = arms.value();
+  command.a = load.value();
+  return c.send(command).prefixed("sim load");
+}
+
+/// `sim noise on|off`, `sim worn on|off`: a flag command of the simulator.
+Status sim_flag(Context& c, std::span<const std::string_view> args, CommandKind kind) {
+  const std::string what = "sim " + std::string(args[0]);
+  if (args.size() != 2) return Status::Error(what + ": expected on or off");
+  Result<bool> on = parse_on_off(args[1], what.c_str());
   if (!on.ok()) return on.status();
   LoopCommand command;
-  command.kind = CommandKind::kSimNoise;
+  command.kind = kind;
   command.flag = on.value();
-  return c.send(command).prefixed("sim noise");
+  return c.send(command).prefixed(what);
 }
 
 Status sim_trunk(Context& c, std::span<const std::string_view> args) {
@@ -120,19 +180,27 @@ Status run_sim(CommandContext& ctx, std::span<const std::string_view> args) {
   if (verb == "hold") return sim_hold(c, args);
   if (verb == "sine") return sim_sine(c, args);
   if (verb == "trace") return sim_trace(c, args);
-  if (verb == "noise") return sim_noise(c, args);
+  if (verb == "task") return sim_task(c, args);
+  if (verb == "load") return sim_load(c, args);
+  if (verb == "worn") return sim_flag(c, args, CommandKind::kSimWorn);
+  if (verb == "noise") return sim_flag(c, args, CommandKind::kSimNoise);
   if (verb == "trunk") return sim_trunk(c, args);
-  return Status::Error("sim: expected hold, sine, trace, noise or trunk, got '" + std::string(verb) + "'");
+  return Status::Error("sim: expected hold, sine, trace, task, load, worn, noise or trunk, got '" + std::string(verb) + "'");
 }
 
-std::vector<std::string> complete_sim(CommandContext&, int arg_index, std::span<const std::string_view> args) {
+std::vector<std::string> complete_sim(CommandContext& ctx, int arg_index, std::span<const std::string_view> args) {
   std::vector<std::string> words;
   if (arg_index == 0) {
     for (std::string_view word : kSimWords) words.emplace_back(word);
-  } else if (args[0] == "noise" && arg_index == 1) {
+  } else if ((args[0] == "noise" || args[0] == "worn") && arg_index == 1) {
     words = {"on", "off"};
+  } else if (args[0] == "task" && arg_index == 1) {
+    words = sim_task_names(context_of(ctx));
+  } else if (args[0] == "task" && arg_index >= 2 && arg_index % 2 == 0) {
+    for (std::string_view option : kTaskOptions)
+      if (std::find(args.begin() + 2, args.end(), option) == args.end()) words.emplace_back(option);
   } else if ((args[0] == "hold" && arg_index == 2) || (args[0] == "sine" && arg_index == 4) ||
-             (args[0] == "trace" && arg_index == 2)) {
+             (args[0] == "trace" && arg_index == 2) || (args[0] == "load" && arg_index == 2)) {
     for (std::string_view word : kArmWords) words.emplace_back(word);
   }
   return words;
@@ -141,10 +209,20 @@ std::vector<std::string> complete_sim(CommandContext&, int arg_index, std::span<
 }  // namespace
 
 const CommandSpec kSimCommand{
-    "sim", "sim hold DEG | sine MEAN_DEG AMP_DEG PERIOD_S | trace FILE [left|right|both] | noise on|off | trunk DEG",
-    "make the simulated subject hold, swing, replay a trace, bend (Flexos); switch sensor noise", 2, 5, run_sim,
-    complete_sim, {},
+    "sim",
+    "sim hold DEG | sine MEAN_DEG AMP_DEG PERIOD_S | trace FILE [left|right|both] | task NAME [--seconds S] "
+    "[--load-kg KG] | load KG [left|right|both] | worn on|off | noise on|off | trunk DEG",
+    "make the simulated subject hold, swing, replay a trace, perform a task, carry a load, bend (Flexos), "
+    "wear the exoskeleton or not; switch sensor noise",
+    2, 6, run_sim, complete_sim, {},
     "The arm blends to a new trajectory over subject.transition_s. A trace is a CSV or NDJSON file\n"
-    "in the replay format (see README); it plays from the session time and holds its last angle."};
+    "in the replay format (see README); it plays from the session time and holds its last angle.\n"
+    "sim task NAME: both arms perform a task of the task library (A..F of the H-PULSE paper; rom,\n"
+    "isometric, dynamic, carrying, bending of the Flexos paper; stand, rest) from the session time,\n"
+    "for --seconds (default task.NAME.seconds) with a box of --load-kg (default task.NAME.load_kg,\n"
+    "half per arm while held); it does not wait. The motion is drawn from the session seed, the\n"
+    "subject and the number of tasks started. sim load KG: the load each arm carries, kg.\n"
+    "sim worn off: the subject works without the exoskeleton (a NO EXO condition): its torque does\n"
+    "not reach the arm, so the simulated effort carries the whole arm; on (the default) again."};
 
 }  // namespace exo

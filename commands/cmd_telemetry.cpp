@@ -18,7 +18,9 @@ constexpr std::string_view kTelemetryWords[] = {"start", "stop", "list", "schema
 // Sample rate of a stream when --rate is not given, Hz.
 constexpr double kDefaultRate_Hz = 100.0;
 
-Status start(Context& c, std::span<const std::string_view> args) {
+}  // namespace
+
+Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view> args) {
   StreamConfig config;
   config.rate_Hz = kDefaultRate_Hz;
   config.fields = c.device_name() == "flexos" ? (kFlexosSampleFields | kFieldLevelCmd) : kHpulseSampleFields;
@@ -73,6 +75,9 @@ Status start(Context& c, std::span<const std::string_view> args) {
     provenance.seed = c.seed();
     provenance.calibration = c.calibration_values();
     provenance.start_wall_time = c.start_wall_time;
+    provenance.subject = c.subject_id;
+    provenance.protocol_path = c.protocol_path;
+    provenance.protocol_sha256 = c.protocol_sha256;
     header = encode_header(provenance);
   } else {
     return Status::Error("telemetry start: --to: expected stdout or file:PATH, got '" + to + "'");
@@ -81,8 +86,12 @@ Status start(Context& c, std::span<const std::string_view> args) {
   const int id = c.writer().add_stream(std::move(sink), config, std::move(header));
   if (to == "stdout") c.stdout_streaming = true;
   spdlog::info("telemetry: stream #{} to {} at {} Hz", id, to, number_text(config.rate_Hz));
-  return Status::Ok();
+  return id;
 }
+
+namespace {
+
+Status start(Context& c, std::span<const std::string_view> args) { return start_telemetry_stream(c, args).status(); }
 
 Status stop(Context& c, std::span<const std::string_view> args) {
   if (args.size() > 2) return Status::Error("telemetry stop: expected [ID|all]");

@@ -1,5 +1,7 @@
 #include "commands/context.hpp"
 
+#include "commands/progress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -27,13 +29,24 @@ Status Context::send(LoopCommand command) {
 Status Context::wait(double seconds) {
   const auto ticks = static_cast<uint64_t>(std::llround(seconds * rate_Hz()));
   timeline_ = stamp() + ticks;
-  if (fast()) {
-    loop_.set_horizon(timeline_);
-    loop_.wait_completed(timeline_);
-  } else {
-    loop_.wait_completed(timeline_ > lead_ticks_ ? timeline_ - lead_ticks_ : 0);
+  const uint64_t goal = fast() ? timeline_ : (timeline_ > lead_ticks_ ? timeline_ - lead_ticks_ : 0);
+  const auto slice = static_cast<uint64_t>(
+      std::max<long long>(1, std::llround((fast() ? kWaitSlice_s : kRealWaitSlice_s) * rate_Hz())));
+  // Slicing changes nothing the loop computes: in --fast it runs the same ticks with the
+  // same stamped commands, only stopping at more horizons on the way.
+  while (true) {
+    if (interrupt_signal.load(std::memory_order_acquire) != 0) {
+      // The rest of the wait is dropped: the next commands apply where the loop is now.
+      timeline_ = std::min(timeline_, fast() ? loop_.completed() : loop_.completed() + lead_ticks_);
+      return Status::Error("interrupted");
+    }
+    const uint64_t next = std::min(goal, loop_.completed() + slice);
+    if (fast()) loop_.set_horizon(next);
+    loop_.wait_completed(next);
+    if (!loop_.running()) return Status::Error("the control loop has stopped");
+    if (progress != nullptr) progress->during_wait(*this);
+    if (loop_.completed() >= goal) break;
   }
-  if (!loop_.running()) return Status::Error("the control loop has stopped");
   return Status::Ok();
 }
 

@@ -4,6 +4,7 @@
 /// the profile in force, and the session timeline that stamps each command with the
 /// tick it applies at (so the same script gives the same telemetry in real time and
 /// in --fast). Console thread only; not real-time.
+#include <atomic>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -20,6 +21,7 @@
 namespace exo {
 
 class Registry;
+class Progress;     // commands/progress.hpp: the protocol run's progress display
 class TaskLibrary;  // src/hal/sim/task_library.hpp: the simulated subject's tasks
 
 /// Checks a whole profile for the running device (a scratch configure + validate),
@@ -40,7 +42,13 @@ class Context {
   Status send(LoopCommand command);
   /// Advances the timeline by `seconds` and blocks until the loop is there (real time:
   /// until it is loop.command_lead_s before it, so the next commands arrive in time).
+  /// It waits in slices (kWaitSlice_s of session time in --fast, kRealWaitSlice_s of
+  /// real time otherwise), updating `progress` after each; a nonzero
+  /// `interrupt_signal` ends it early with the error `interrupted` (the rest of the wait
+  /// is dropped: the next commands apply where the loop is).
   Status wait(double seconds);
+  /// Session time of the timeline, s.
+  double session_s() const { return static_cast<double>(stamp()) / rate_Hz(); }
   /// Ends the session: a stop command at the timeline, then waits for the loop to end
   /// and the writer to flush. Idempotent.
   void finish();
@@ -51,6 +59,7 @@ class Context {
 
   // --- state the console keeps ---------------------------------------------
   ControlLoop& loop() { return loop_; }
+  const ControlLoop& loop() const { return loop_; }
   TelemetryWriter& writer() { return writer_; }
   const ParamTable& params() const { return params_; }
   const Profile& profile() const { return profile_; }
@@ -105,6 +114,30 @@ class Context {
   /// Trial position within the protocol run (`trial` numbers them; 0 outside a run).
   int trial_index = 0;
   int trial_count = 0;
+  /// Name and RNG seed of the protocol being run (`run`); empty / 0 outside a run.
+  std::string protocol_name;
+  uint64_t protocol_seed = 0;
+  /// The trial started by `trial` and not ended yet (index 0 and empty task: none),
+  /// for the protocol event of an abort.
+  TrialInfo trial_in_progress;
+  /// Operator prompts are answered yes (`--yes`, `run --yes`).
+  bool yes = false;
+  /// Progress display of the protocol being run (null: none).
+  Progress* progress = nullptr;
+  /// Set from the signal watcher while a protocol runs (SIGINT or SIGTERM; 0: none):
+  /// wait() and prompts return `interrupted`, and the run stops at a safe state.
+  std::atomic<int> interrupt_signal{0};
+  /// True while `run` executes a protocol (the signal watcher then only sets
+  /// interrupt_signal and lets the console stop).
+  std::atomic<bool> protocol_running{false};
+  /// The signal that interrupted the last protocol run (0: none): the session then
+  /// ends with 128 + it.
+  int interrupted_by = 0;
+
+  /// Session time waited per slice in --fast, s.
+  static constexpr double kWaitSlice_s = 1.0;
+  /// Real time waited per slice in real time, s (how soon an interrupt is seen).
+  static constexpr double kRealWaitSlice_s = 0.2;
 
  private:
   ControlLoop& loop_;

@@ -3,6 +3,7 @@
 /// Starting a task of the simulated subject from the console (`sim task`, `trial`,
 /// `stand`, `rest`): the task library synthesises the trajectory on the console
 /// thread and the loop plays it as a trace. Not real-time.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,5 +35,16 @@ std::vector<std::string> sim_task_names(const Context& c);
 
 /// The task's default load, kg (0 for tasks without one); negative when unknown.
 double sim_task_default_load_kg(const Context& c, std::string_view name);
+
+/// The task's default duration, s (`task.NAME.seconds`); negative when unknown.
+double sim_task_default_seconds(const Context& c, std::string_view name);
+
+/// The heaviest load `sim task --load-kg` and `sim load` accept, kg (`load.max_kg` of
+/// the task library); negative when no library is loaded.
+double sim_task_max_load_kg(const Context& c);
+
+/// The seed of the present subject's variability: the session seed and the subject
+/// id (FNV-1a), shared by every task of that subject in the session.
+uint64_t sim_subject_seed(const Context& c);
 
 }  // namespace exo

@@ -120,9 +120,14 @@ void ControlLoop::apply(const LoopCommand& command, uint64_t tick, bool* stop) n
     case CommandKind::kSimTrace:
     case CommandKind::kSimNoise:
     case CommandKind::kSimTrunk:
+    case CommandKind::kSimWorn:
+    case CommandKind::kSimLoad:
       hal_.apply(command);
       break;
     case CommandKind::kMark:
+    case CommandKind::kTrialStart:
+    case CommandKind::kTrialEnd:
+    case CommandKind::kProtocol:
       break;
     case CommandKind::kStop:
       *stop = true;
@@ -149,8 +154,17 @@ void ControlLoop::apply(const LoopCommand& command, uint64_t tick, bool* stop) n
       break;
     case CommandKind::kEnable: event.kind = EventKind::kEnable; event.value = command.flag ? 1 : 0; break;
     case CommandKind::kFeedForward: event.kind = EventKind::kFeedForward; event.value = command.flag ? 1 : 0; break;
+    case CommandKind::kSimWorn: event.kind = EventKind::kWorn; event.value = command.flag ? 1 : 0; break;
+    case CommandKind::kTrialStart: event.kind = EventKind::kTrialStart; event.trial = command.trial; break;
+    case CommandKind::kTrialEnd: event.kind = EventKind::kTrialEnd; event.trial = command.trial; break;
+    case CommandKind::kProtocol:
+      event.kind = EventKind::kProtocol;
+      event.value = command.value;
+      event.label = command.label;
+      event.trial = command.trial;
+      break;
     default:
-      return;  // simulator commands are inputs of the simulation, not device events
+      return;  // other simulator commands are inputs of the simulation, not events of the session
   }
   scratch_.kind = RecordKind::kEvent;
   push(scratch_);
@@ -174,6 +188,16 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
   sample.tick = tick;
   sample.t_s = static_cast<double>(tick) * dt_s_;
   device_.fill(&sample);
+  for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
+    const double effort_Nm = frame_.effort_Nm[i];
+    sample.arm[i].effort_Nm = effort_Nm;
+    sample.arm[i].load_kg = frame_.load_kg[i];
+    LoopStatus::EffortTotals& totals = status_.effort[i];
+    if (std::isnan(effort_Nm)) continue;
+    if (effort_Nm > 0) totals.flexor_sq_sum_Nm2 += effort_Nm * effort_Nm;
+    else if (effort_Nm < 0) totals.extensor_sq_sum_Nm2 += effort_Nm * effort_Nm;
+    ++totals.samples;
+  }
   if (want_samples_.load(std::memory_order_acquire)) {
     scratch_.kind = RecordKind::kSample;
     scratch_.sample = sample;

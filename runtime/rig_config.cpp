@@ -1,15 +1,34 @@
 #include "runtime/rig_config.hpp"
 
-namespace exo {
+#include <iterator>
 
-void RuntimeParams::register_in(ParamTable* params) {
+namespace exo {
+namespace {
+
+struct PopulationKey {
+  const char* key;
+  const char* unit;
+};
+constexpr PopulationKey kPopulationKeys[] = {
+    {"subject.height_mean_m", "m"},     {"subject.height_sd_m", "m"},
+    {"subject.mass_mean_kg", "kg"},     {"subject.mass_sd_kg", "kg"},
+    {"subject.bmi_mean_kg_m2", "kg/m^2"}, {"subject.bmi_sd_kg_m2", "kg/m^2"},
+};
+static_assert(std::size(kPopulationKeys) == std::size(RuntimeParams{}.population));
+
+}  // namespace
+
+void RuntimeParams::register_in(const Profile& profile, ParamTable* params) {
   params->add("loop.command_lead_s", "s", false, &command_lead_s, kRuntimeOwner);
+  for (size_t i = 0; i < std::size(kPopulationKeys); ++i)
+    if (profile.find(kPopulationKeys[i].key) != nullptr)
+      params->add(kPopulationKeys[i].key, kPopulationKeys[i].unit, true, &population[i], kRuntimeOwner);
 }
 
 Status configure_rig(const Profile& profile, Device* device, Hal* hal, ParamTable* params, RuntimeParams* runtime) {
   if (Status s = device->configure(profile, params); !s) return s;
   if (Status s = hal->configure(profile, params); !s) return s;
-  runtime->register_in(params);
+  runtime->register_in(profile, params);
   return params->bind(profile);
 }
 

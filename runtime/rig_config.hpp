@@ -10,11 +10,18 @@
 
 namespace exo {
 
-/// Keys the runtime itself reads (owner kRuntimeOwner).
+/// Keys the runtime and the console read themselves (owner kRuntimeOwner).
 struct RuntimeParams {
   /// loop.command_lead_s: how far ahead of the loop a script's commands are stamped, s.
   double command_lead_s = 0;
-  void register_in(ParamTable* params);
+  /// The population the `subject` command draws a simulated subject's build from when
+  /// the protocol gives none (keys `subject.height_mean_m`, `subject.height_sd_m`, and
+  /// either `subject.mass_mean_kg` / `subject.mass_sd_kg` or `subject.bmi_mean_kg_m2` /
+  /// `subject.bmi_sd_kg_m2`, each optional, live). The console reads them from the
+  /// profile in force; they are bound here so that the profile may hold them.
+  double population[6] = {};
+  /// Registers command_lead_s and those population keys the profile has.
+  void register_in(const Profile& profile, ParamTable* params);
 };
 
 /// device.configure, hal.configure, runtime keys, bind. On error the pieces must be

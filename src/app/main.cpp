@@ -12,18 +12,20 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
-#include <cstring>
 
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
 #include "commands/line_source.hpp"
+#include "commands/protocol_runner.hpp"
 #include "commands/registry.hpp"
 #include "commands/session.hpp"
 #include "commands/terminal.hpp"
@@ -39,6 +41,7 @@
 #include "commands/cmd_arm_torque.hpp"
 #include "src/offline/exit_codes.hpp"
 #include "src/offline/replay.hpp"
+#include "src/hal/sim/task_library.hpp"
 #include "src/offline/report.hpp"
 
 namespace {
@@ -57,6 +60,8 @@ struct Options {
   bool no_rt = false;
   std::string history;
   bool yes = false;
+  std::string record;
+  std::string tasks;
 };
 
 /// profiles/DEVICE.json next to the program's tree: EXOCTL_PROFILE_DIR, then
@@ -114,16 +119,60 @@ int load_device_profile(const Options& options, Profile* profile) {
   return kExitOk;
 }
 
+/// The simulated subject's task library: --tasks FILE, else tasks.json beside the
+/// device profile. Exits 66 (missing) or 78 (bad) with one line.
+int load_tasks(const Options& options, const Profile& profile, std::optional<TaskLibrary>* tasks) {
+  const std::string path =
+      options.tasks.empty() ? (fs::path(profile.source).parent_path() / "tasks.json").string() : options.tasks;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    std::cerr << "exoctl: " << path << ": cannot open: No such file or directory\n";
+    return kExitNoInput;
+  }
+  Result<TaskLibrary> loaded = load_task_library(path);
+  if (!loaded.ok()) {
+    std::cerr << "exoctl: " << loaded.status().message() << "\n";
+    return kExitConfig;
+  }
+  tasks->emplace(std::move(loaded.value()));
+  return kExitOk;
+}
+
 int check_device(const std::string& device) {
   if (device == "hpulse" || device == "flexos") return kExitOk;
   std::cerr << "exoctl: unknown device '" << device << "' (hpulse or flexos)\n";
   return kExitUsage;
 }
 
-// Signals: the first SIGINT/SIGTERM stops the loop at a safe state, flushes the
-// streams (each gets its closing record) and exits 130/143.
+// Signals: while a protocol runs, SIGINT/SIGTERM asks the console to stop it at a
+// safe state (it records where, stops its recording and the session exits 130/143).
+// Otherwise, or when the console has not stopped the protocol within
+// kProtocolStopGrace, or at a second signal: the loop stops, the streams are flushed
+// (each gets its closing record) and the program exits 130/143 at once.
 std::atomic<ControlLoop*> g_loop{nullptr};
 std::atomic<TelemetryWriter*> g_writer{nullptr};
+std::atomic<Context*> g_context{nullptr};
+constexpr auto kProtocolStopGrace = std::chrono::seconds(2);
+constexpr auto kProtocolStopPoll = std::chrono::milliseconds(20);
+
+[[noreturn]] void stop_now(int signal_number) {
+  if (ControlLoop* loop = g_loop.load()) loop->stop();
+  if (TelemetryWriter* writer = g_writer.load()) writer->stop();
+  std::cerr << "exoctl: " << (signal_number == SIGINT ? "interrupted" : "terminated") << "; loop stopped\n";
+  std::_Exit(signal_number == SIGINT ? kExitSigint : kExitSigterm);
+}
+
+/// Lets the console stop the running protocol; true when it did within the grace time.
+bool protocol_stopped(Context& context, int signal_number, const sigset_t& set) {
+  context.interrupt_signal.store(signal_number);
+  const auto deadline = std::chrono::steady_clock::now() + kProtocolStopGrace;
+  const timespec poll{0, std::chrono::nanoseconds(kProtocolStopPoll).count()};
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (sigtimedwait(&set, nullptr, &poll) > 0) return false;  // a second signal
+    if (!context.protocol_running.load()) return true;
+  }
+  return false;
+}
 
 void watch_signals() {
   sigset_t set;
@@ -132,12 +181,14 @@ void watch_signals() {
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::thread([set] {
-    int signal_number = 0;
-    if (sigwait(&set, &signal_number) != 0) return;
-    if (ControlLoop* loop = g_loop.load()) loop->stop();
-    if (TelemetryWriter* writer = g_writer.load()) writer->stop();
-    std::cerr << "exoctl: " << (signal_number == SIGINT ? "interrupted" : "terminated") << "; loop stopped\n";
-    std::_Exit(signal_number == SIGINT ? kExitSigint : kExitSigterm);
+    while (true) {
+      int signal_number = 0;
+      if (sigwait(&set, &signal_number) != 0) return;
+      Context* context = g_context.load();
+      if (context != nullptr && context->protocol_running.load() && protocol_stopped(*context, signal_number, set))
+        continue;
+      stop_now(signal_number);
+    }
   }).detach();
 }
 
@@ -179,6 +230,9 @@ int run_console(const Options& options) {
   Profile profile;
   if (int code = load_device_profile(options, &profile); code != kExitOk) return code;
 
+  std::optional<TaskLibrary> tasks;
+  if (int code = load_tasks(options, profile, &tasks); code != kExitOk) return code;
+
   std::unique_ptr<Rig> rig = make_rig(options.device, options.seed);
   Device& device = *rig->device;
   Hal& hal = *rig->hal;
@@ -203,6 +257,8 @@ int run_console(const Options& options) {
   Context context(loop, writer, params, profile, check, options.seed);
   context.start_wall_time = wall_time_utc();
   context.profile_path = profile.source;
+  context.yes = options.yes;
+  context.tasks = &*tasks;
   Registry registry;
   register_builtin_commands(&registry, options.device);
   context.registry = &registry;
@@ -211,6 +267,7 @@ int run_console(const Options& options) {
 
   g_loop = &loop;
   g_writer = &writer;
+  g_context = &context;
   writer.start();
   loop.start();
 
@@ -221,13 +278,19 @@ int run_console(const Options& options) {
     StringLineSource source(options.commands, "-c");
     code = run_session(source, registry, command_context, session_options);
   } else if (!options.script.empty()) {
-    std::ifstream file(options.script);
-    if (!file) {
+    // A script is a protocol file (a plain command script is one too): `run FILE`, then quit.
+    if (std::ifstream file(options.script); !file) {
       std::cerr << "exoctl: " << options.script << ": cannot open: " << std::strerror(errno) << "\n";
       code = kExitNoInput;
     } else {
-      StreamLineSource source(file, options.script);
-      code = run_session(source, registry, command_context, session_options);
+      RunOptions run;
+      run.path = options.script;
+      run.yes = options.yes;
+      run.record_path = options.record;
+      run.keep_going = options.keep_going;
+      const RunOutcome outcome = run_protocol(command_context, run);
+      if (!outcome.status.ok()) std::cerr << outcome.status.message() << "\n";
+      if (!outcome.status.ok() || outcome.failed_steps > 0) code = kCommandFailedExit;
     }
   } else if (stdin_is_terminal()) {
     auto prompt = [&context] {
@@ -248,8 +311,10 @@ int run_console(const Options& options) {
     code = run_session(source, registry, command_context, session_options);
   }
   context.finish();
+  g_context = nullptr;
   g_loop = nullptr;
   g_writer = nullptr;
+  if (context.interrupted_by != 0) code = context.interrupted_by == SIGINT ? kExitSigint : kExitSigterm;
   return code;
 }
 
@@ -273,6 +338,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("exoctl ") + kVersion);
   app.add_option("--device", options.device, "hpulse or flexos")->capture_default_str();
   app.add_option("--profile", options.profile, "device profile (default: profiles/DEVICE.json)");
+  app.add_option("--tasks", options.tasks, "simulated subject's task library (default: tasks.json beside the profile)");
   app.add_option("--seed", options.seed, "seed of the simulated subject and sensors")->capture_default_str();
   app.add_flag("--fast", options.fast, "simulated clock: run the same loop as fast as the CPU allows");
   app.add_option("--script", options.script, "run the commands of FILE, stop at the first failure");
@@ -280,7 +346,8 @@ int main(int argc, char** argv) {
   app.add_flag("--keep-going", options.keep_going, "in a script or pipe, continue after a failing command");
   app.add_flag("--no-rt", options.no_rt, "do not ask for SCHED_FIFO and mlockall");
   app.add_option("--history", options.history, "history file of the interactive console");
-  app.add_flag("--yes", options.yes, "answer operator prompts with yes");
+  app.add_flag("--yes", options.yes, "answer operator prompts with yes (skip them)");
+  app.add_option("--record", options.record, "with --script: record the run to a telemetry file (NDJSON)");
 
   ReplayOptions replay_options;
   std::string replay_device = "hpulse";
@@ -292,9 +359,12 @@ int main(int argc, char** argv) {
   replay->add_option("--profile", replay_profile, "profile with the algorithm constants");
 
   ReportOptions report_options;
-  CLI::App* report = app.add_subcommand("report", "median and IQR of window levels per mark label and arm");
+  CLI::App* report = app.add_subcommand(
+      "report", "level per mark; per task: level (Fig. 4), simulated effort and assistance per condition");
   report->add_option("FILE", report_options.input, "recording or replay output (NDJSON)")->required();
   report->add_flag("--json", report_options.json, "one JSON object instead of a table");
+  report->add_option("--baseline", report_options.baseline,
+                     "condition the effort changes are taken against (default: the one named like NO EXO)");
 
   std::vector<std::string> arm_torque_args;
   std::string arm_torque_profile;
@@ -341,6 +411,10 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
 
+  if (!options.record.empty() && options.script.empty()) {
+    std::cerr << "exoctl: --record needs --script FILE\n";
+    return kExitUsage;
+  }
   watch_signals();
   return run_console(options);
 }

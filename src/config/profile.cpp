@@ -204,8 +204,8 @@ Result<Profile> parse_profile(std::string_view text, const std::string& source) 
       has_schema = true;
     } else if (member == "device") {
       if (Status s = read_string(node, source + ": device", &profile.device); !s) return s;
-      if (profile.device != "hpulse" && profile.device != "flexos")
-        return Status::Error(source + ": device: unknown device '" + profile.device + "' (hpulse or flexos)");
+      if (profile.device != "hpulse" && profile.device != "flexos" && profile.device != "tasks")
+        return Status::Error(source + ": device: unknown device '" + profile.device + "' (hpulse, flexos or tasks)");
       has_device = true;
     } else if (member == "params") {
       if (!node.is_object()) return Status::Error(source + ": params: expected an object");

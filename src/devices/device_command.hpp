@@ -26,6 +26,7 @@ enum class CommandKind : uint8_t {
   kSimNoise,        ///< flag
   kSimTrunk,        ///< a = trunk inclination, deg (Flexos simulator: the subject bends)
   kSimLoad,         ///< arms, a = load each arm carries, kg (until a trace with a load column)
+  kSimWorn,         ///< flag: the subject wears the exoskeleton (false: NO EXO, its torque does not reach the arm)
   // Flexos device
   kEnable,          ///< flag: enable (true) or disable the motors
   kFeedForward,     ///< flag: velocity feed-forward on or off

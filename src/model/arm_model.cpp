@@ -24,7 +24,8 @@ Status must_be_fraction(const char* key, double value) {
 /// sin of an angle in degrees, reduced to [0, 90] deg before converting to radians
 /// so that 0, 90, 180 and 270 deg give exactly 0, 1, 0 and -1.
 double sin_deg(double angle_deg) noexcept {
-  double reduced_deg = std::remainder(angle_deg, 360.0);  // [-180, 180]
+  // remainder(x, 360) is x itself for |x| <= 180: skip the division there.
+  double reduced_deg = std::fabs(angle_deg) <= 180.0 ? angle_deg : std::remainder(angle_deg, 360.0);  // [-180, 180]
   const double sign = reduced_deg < 0 ? -1.0 : 1.0;
   reduced_deg = std::fabs(reduced_deg);
   if (reduced_deg > 90.0) reduced_deg = 180.0 - reduced_deg;
@@ -93,7 +94,7 @@ double shoulder_gravity_torque_Nm(const ArmModelConfig& config, const Anthropome
   const double forearm_m = config.forearm_length_fraction * anthro.height_m;
   const double hand_m = config.hand_length_fraction * anthro.height_m;
   const double upper_sin = sin_deg(shoulder_deg);
-  const double forearm_sin = sin_deg(shoulder_deg + elbow_deg);
+  const double forearm_sin = elbow_deg == 0 ? upper_sin : sin_deg(shoulder_deg + elbow_deg);
 
   const double elbow_x_m = upper_m * upper_sin;
   const double upper_com_x_m = config.arm_com_fraction * elbow_x_m;
@@ -104,6 +105,31 @@ double shoulder_gravity_torque_Nm(const ArmModelConfig& config, const Anthropome
                              config.forearm_mass_fraction * anthro.mass_kg * forearm_com_x_m +
                              (config.hand_mass_fraction * anthro.mass_kg + load_kg) * hand_com_x_m;
   return config.gravity_m_per_s2 * moment_kg_m;
+}
+
+double shoulder_inertia_kg_m2(const ArmModelConfig& config, const Anthropometry& anthro, double elbow_deg,
+                              double load_kg) noexcept {
+  const double upper_m = config.arm_length_fraction * anthro.height_m;
+  const double forearm_m = config.forearm_length_fraction * anthro.height_m;
+  const double hand_m = config.hand_length_fraction * anthro.height_m;
+  const double upper_kg = config.arm_mass_fraction * anthro.mass_kg;
+  const double forearm_kg = config.forearm_mass_fraction * anthro.mass_kg;
+  const double hand_kg = config.hand_mass_fraction * anthro.mass_kg;
+  // Squared distance from the shoulder of a point `along_m` down the forearm's line
+  // (from the elbow), the forearm flexed by elbow_deg from the upper arm's line.
+  const double elbow_cos = sin_deg(90.0 - elbow_deg);
+  const auto squared_distance_m2 = [&](double along_m) {
+    return upper_m * upper_m + along_m * along_m + 2.0 * upper_m * along_m * elbow_cos;
+  };
+  constexpr double kRodAboutCentre = 1.0 / 12.0;  // thin uniform rod: m·L²/12
+  const double upper_com_m = config.arm_com_fraction * upper_m;
+  const double upper_kg_m2 = upper_kg * (kRodAboutCentre * upper_m * upper_m + upper_com_m * upper_com_m);
+  const double forearm_kg_m2 =
+      forearm_kg * (kRodAboutCentre * forearm_m * forearm_m +
+                    squared_distance_m2(config.forearm_com_fraction * forearm_m));
+  const double hand_kg_m2 =
+      (hand_kg + load_kg) * squared_distance_m2(forearm_m + config.hand_com_fraction * hand_m);
+  return upper_kg_m2 + forearm_kg_m2 + hand_kg_m2;
 }
 
 ArmTorqueReport arm_torque_report(const ArmModelConfig& config, const Anthropometry& anthro,

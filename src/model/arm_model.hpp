@@ -56,6 +56,16 @@ struct Anthropometry {
 double shoulder_gravity_torque_Nm(const ArmModelConfig& config, const Anthropometry& anthro,
                                   double shoulder_deg, double elbow_deg, double load_kg) noexcept;
 
+/// Moment of inertia of the arm and its load about the shoulder's flexion axis,
+/// kg·m², for rotation of the whole arm at a fixed elbow angle. Project assumption:
+/// upper arm and forearm are thin uniform rods, m·L²/12 about their own centres of
+/// mass (at the `arm.*_com_fraction` points), moved to the shoulder by the parallel-
+/// axis theorem (+ m·d², d the centre's distance from the shoulder); the hand and the
+/// load are point masses at the hand's centre of mass. `elbow_deg` is elbow flexion
+/// (0 = straight: the largest inertia). Real-time safe.
+double shoulder_inertia_kg_m2(const ArmModelConfig& config, const Anthropometry& anthro, double elbow_deg,
+                              double load_kg) noexcept;
+
 /// Biological torque of one posture and the share an assistive torque relieves.
 struct ArmTorqueReport {
   double bio_Nm = 0;                  ///< τbio: arm alone, N·m

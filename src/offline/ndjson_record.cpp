@@ -17,13 +17,17 @@ void reset(JsonField* field) {
 
 void reset(ArmFields* arm) {
   arm->kind = Kind::kAbsent;
-  reset(&arm->theta_deg);
-  reset(&arm->theta_dot_dps);
+  for (JsonField* field : {&arm->theta_deg, &arm->theta_dot_dps, &arm->level, &arm->tau_Nm,
+                           &arm->tau_des_Nm, &arm->tau_j_Nm, &arm->effort_Nm}) {
+    reset(field);
+  }
 }
 
 void reset(RecordFields* fields) {
   for (JsonField* field :
-       {&fields->type, &fields->t, &fields->event, &fields->label, &fields->arm, &fields->level}) {
+       {&fields->type, &fields->t, &fields->event, &fields->label, &fields->arm, &fields->level,
+        &fields->trial, &fields->trials, &fields->subject, &fields->condition, &fields->task,
+        &fields->load_kg, &fields->seconds, &fields->state}) {
     reset(field);
   }
   for (ArmFields& arm : fields->arms) reset(&arm);
@@ -37,6 +41,14 @@ JsonField* top_member(RecordFields* fields, std::string_view key) {
   if (key == "label") return &fields->label;
   if (key == "arm") return &fields->arm;
   if (key == "level") return &fields->level;
+  if (key == "trial") return &fields->trial;
+  if (key == "trials") return &fields->trials;
+  if (key == "subject") return &fields->subject;
+  if (key == "condition") return &fields->condition;
+  if (key == "task") return &fields->task;
+  if (key == "load_kg") return &fields->load_kg;
+  if (key == "seconds") return &fields->seconds;
+  if (key == "state") return &fields->state;
   return nullptr;
 }
 
@@ -44,6 +56,11 @@ JsonField* top_member(RecordFields* fields, std::string_view key) {
 JsonField* arm_member(ArmFields* arm, std::string_view key) {
   if (key == "theta_deg") return &arm->theta_deg;
   if (key == "theta_dot_dps") return &arm->theta_dot_dps;
+  if (key == "level") return &arm->level;
+  if (key == "tau_Nm") return &arm->tau_Nm;
+  if (key == "tau_des_Nm") return &arm->tau_des_Nm;
+  if (key == "tau_j_Nm") return &arm->tau_j_Nm;
+  if (key == "effort_Nm") return &arm->effort_Nm;
   return nullptr;
 }
 

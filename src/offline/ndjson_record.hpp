@@ -24,17 +24,26 @@ struct JsonField {
   bool is(Kind k) const { return kind == k; }
 };
 
-/// The per-arm object of a sample ("left" / "right").
+/// The per-arm object of a sample ("left" / "right"): the angle (replay), and the
+/// level, assistive torques and simulated effort (report).
 struct ArmFields {
   JsonField::Kind kind = JsonField::Kind::kAbsent;  ///< kObject when the members below are read
   JsonField theta_deg;
   JsonField theta_dot_dps;
+  JsonField level;       ///< H-PULSE: level the spring reached
+  JsonField tau_Nm;      ///< H-PULSE: assistive torque of the spring, N·m
+  JsonField tau_des_Nm;  ///< Flexos: desired joint torque, N·m
+  JsonField tau_j_Nm;    ///< Flexos: measured joint torque, N·m
+  JsonField effort_Nm;   ///< simulated shoulder effort, N·m (+ flexor, − extensor; null on hardware)
 };
 
 /// Top-level members: `type`, `t`, `event`, `label` (events), `arm`, `level`
-/// (windows) and the two arm objects; all other members are ignored.
+/// (windows), the trial and protocol event members (`trial`, `trials`, `subject`,
+/// `condition`, `task`, `load_kg`, `seconds`, `state`) and the two arm objects; all
+/// other members are ignored.
 struct RecordFields {
   JsonField type, t, event, label, arm, level;
+  JsonField trial, trials, subject, condition, task, load_kg, seconds, state;
   std::array<ArmFields, kArmCount> arms;
 };
 

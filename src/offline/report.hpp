@@ -2,7 +2,11 @@
 /// \file
 /// `report`: per mark label and arm, the number of windows and the median and
 /// quartiles of the algorithm's level, from an NDJSON file holding window records
-/// (a recording, or the output of `replay`).
+/// (a recording, or the output of `replay`); and, for a recording with trials
+/// (`trial_start` / `trial_end` events), the per-task level table (the H-PULSE
+/// paper's Fig. 4), the simulated effort per condition and task with its change
+/// against the baseline condition, and the assistance share and tracking delay per
+/// condition and task (trial_stats.hpp, report_tables.hpp).
 ///
 /// Windows belong to the stretch since the last mark before them; windows before any
 /// mark go under kStartLabel. Stretches with the same label are pooled.
@@ -18,7 +22,10 @@ namespace exo {
 
 struct ReportOptions {
   std::string input;  ///< NDJSON file
-  bool json = false;  ///< one JSON document instead of the table
+  bool json = false;  ///< one JSON document instead of the tables
+  /// Condition the effort changes are taken against; empty: the first condition that
+  /// is_no_exo_condition() accepts ("NO EXO", "w.o. Exo", ...).
+  std::string baseline;
 };
 
 /// Label of the windows before the first mark.
@@ -65,11 +72,20 @@ std::string format_report_table(const std::vector<ReportRow>& rows);
 /// "q1":..,"q3":..,"iqr":..}, ...]} and '\n'.
 std::string format_report_json(const std::vector<ReportRow>& rows);
 
+/// What the effort tables are, said in the report's output.
+inline constexpr std::string_view kEffortModelNote =
+    "simulated shoulder effort of the simulator's arm model, not EMG: the simulated "
+    "counterpart of the papers' EMG RMS change";
+
 /// The `report` command. Reads options.input ("type":"window" records: `arm`,
-/// `level`; "type":"event" records with "event":"mark": `label`; others skipped) and
-/// writes the report to `out`. Errors go to `err` as one line; returns kExitOk,
-/// kExitDataErr ("FILE:LINE: ..."; also a file without window records),
-/// kExitNoInput or kExitIoErr. Not real-time.
+/// `level`; "type":"event" records: `mark` (`label`), `trial_start` / `trial_end`
+/// (`trial`, `trials`, `subject`, `condition`, `task`, `load_kg`), `protocol` (`state`
+/// abort or interrupt drops the open trial); "type":"sample" records within trials:
+/// per arm `level`, `tau_Nm`, `tau_des_Nm`, `tau_j_Nm`, `effort_Nm`; others skipped)
+/// and writes the report to `out`: the mark table, then the trial tables that have
+/// rows, each after a blank line and its title lines. Errors go to `err` as one line;
+/// returns kExitOk, kExitDataErr ("FILE:LINE: ..."; also a file with neither window
+/// records nor trial statistics), kExitNoInput or kExitIoErr. Not real-time.
 int run_report(const ReportOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace exo

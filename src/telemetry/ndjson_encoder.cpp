@@ -18,11 +18,14 @@ constexpr size_t kMaxEscapedCharsPerByte = 6;
 constexpr size_t kFixedBytes = 128;
 constexpr size_t kKeyBytes = 20;
 constexpr size_t kMemberBytes = kKeyBytes + kMaxNumberChars;
-constexpr size_t kLineBytes = 2048;
-static_assert(kLineBytes >= kFixedBytes + (2 + kArmCount * 16) * kMemberBytes);  // sample
+constexpr size_t kLineBytes = 2560;
+// A trial's subject, condition and task names, each escaped and quoted.
+constexpr size_t kTrialNameBytes = kMaxEscapedCharsPerByte * (kMaxTrialNameBytes + 1) + 2;
+static_assert(kLineBytes >= kFixedBytes + (2 + kArmCount * 18) * kMemberBytes);  // sample
 static_assert(kLineBytes >= kFixedBytes + 12 * kMemberBytes);                   // window
-static_assert(kLineBytes >= kFixedBytes + 2 * kMemberBytes + 2 +
-                                kMaxEscapedCharsPerByte * (kMaxLabelBytes + 1));  // event
+static_assert(kLineBytes >= kFixedBytes + 8 * kMemberBytes + 2 +
+                                kMaxEscapedCharsPerByte * (kMaxLabelBytes + 1) +
+                                3 * (kKeyBytes + kTrialNameBytes));  // event
 
 struct FieldKey {
   uint32_t bit;
@@ -37,6 +40,7 @@ constexpr FieldKey kFieldKeys[] = {
     {kFieldTauJNm, "tau_j_Nm"}, {kFieldTauMNm, "tau_m_Nm"},
     {kFieldCurrentA, "current_A"}, {kFieldGammaRad, "gamma_rad"},
     {kFieldInhibited, "inhibited"}, {kFieldEnabled, "enabled"},
+    {kFieldEffortNm, "effort_Nm"}, {kFieldLoadKg, "load_kg"},
 };
 
 // Length of the well-formed UTF-8 sequence at s[0] (2..4 bytes), or 0 when it is
@@ -198,6 +202,8 @@ void arm_object(const ArmSample& arm, uint32_t fields, Line* line) {
       case kFieldGammaRad: line->number(arm.gamma_rad); break;
       case kFieldInhibited: line->boolean(arm.inhibited); break;
       case kFieldEnabled: line->boolean(arm.enabled); break;
+      case kFieldEffortNm: line->number(arm.effort_Nm); break;
+      case kFieldLoadKg: line->number(arm.load_kg); break;
     }
   }
   line->literal("}");
@@ -207,6 +213,35 @@ std::string_view trim_spaces(std::string_view text) {
   while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
   while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
   return text;
+}
+
+template <size_t N>
+std::string_view fixed_text(const std::array<char, N>& text) {
+  return {text.data(), strnlen(text.data(), text.size())};
+}
+
+const char* protocol_state_name(double value) {
+  switch (static_cast<int>(value)) {
+    case static_cast<int>(ProtocolState::kStart): return "start";
+    case static_cast<int>(ProtocolState::kEnd): return "end";
+    case static_cast<int>(ProtocolState::kAbort): return "abort";
+    case static_cast<int>(ProtocolState::kInterrupt): return "interrupt";
+  }
+  return "abort";
+}
+
+// ,"trial":i,"trials":n,"subject":..,"condition":..,"task":..
+void trial_members(const TrialInfo& trial, Line* line) {
+  line->literal(",\"trial\":");
+  line->integer(trial.index);
+  line->literal(",\"trials\":");
+  line->integer(trial.count);
+  line->literal(",\"subject\":");
+  line->string(fixed_text(trial.subject));
+  line->literal(",\"condition\":");
+  line->string(fixed_text(trial.condition));
+  line->literal(",\"task\":");
+  line->string(fixed_text(trial.task));
 }
 
 const char* event_arm_name(int arm) {
@@ -334,6 +369,10 @@ void encode_event(const EventRecord& event, std::string* out) {
       line.literal(",\"event\":\"ff\",\"on\":");
       line.boolean(event.value != 0);
       break;
+    case EventKind::kWorn:
+      if (event.value != 0) line.literal(",\"event\":\"worn\",\"state\":\"on\"");
+      else line.literal(",\"event\":\"worn\",\"state\":\"off\"");
+      break;
     case EventKind::kCalibration:
       line.literal(",\"event\":\"calibration\",\"result\":");
       line.string(label);
@@ -343,6 +382,23 @@ void encode_event(const EventRecord& event, std::string* out) {
       line.number(event.values[1]);
       line.literal(",\"right_offset_deg\":");
       line.number(event.values[2]);
+      break;
+    case EventKind::kTrialStart:
+    case EventKind::kTrialEnd:
+      if (event.kind == EventKind::kTrialStart) line.literal(",\"event\":\"trial_start\"");
+      else line.literal(",\"event\":\"trial_end\"");
+      trial_members(event.trial, &line);
+      line.literal(",\"load_kg\":");
+      line.number(event.trial.load_kg);
+      line.literal(",\"seconds\":");
+      line.number(event.trial.seconds);
+      break;
+    case EventKind::kProtocol:
+      line.literal(",\"event\":\"protocol\",\"state\":\"");
+      line.text(protocol_state_name(event.value));
+      line.literal("\",\"label\":");
+      line.string(label);
+      trial_members(event.trial, &line);
       break;
   }
   line.literal("}");

@@ -24,7 +24,6 @@ enum SampleField : uint32_t {
   kFieldLevel = 1u << 3,        ///< level
   kFieldSpringMm = 1u << 4,     ///< spring_mm
   kFieldTauNm = 1u << 5,        ///< tau_Nm
-  kHpulseSampleFields = (1u << 6) - 1,
   kFieldQDeg = 1u << 6,         ///< q_deg
   kFieldOmegaDps = 1u << 7,     ///< omega_dps
   kFieldPhiDeg = 1u << 8,       ///< phi_deg
@@ -35,8 +34,13 @@ enum SampleField : uint32_t {
   kFieldGammaRad = 1u << 13,    ///< gamma_rad
   kFieldInhibited = 1u << 14,   ///< inhibited (boolean)
   kFieldEnabled = 1u << 15,     ///< enabled (boolean)
-  kFlexosSampleFields = ((1u << 16) - 1) & ~kHpulseSampleFields,
-  kEverySampleField = (1u << 16) - 1,
+  kFieldEffortNm = 1u << 16,    ///< effort_Nm (simulated subject; null when unknown)
+  kFieldLoadKg = 1u << 17,      ///< load_kg (simulated subject)
+  /// Fields every device fills (the simulated subject's), in both default sets.
+  kCommonSampleFields = kFieldEffortNm | kFieldLoadKg,
+  kHpulseSampleFields = ((1u << 6) - 1) | kCommonSampleFields,
+  kFlexosSampleFields = (((1u << 16) - 1) & ~((1u << 6) - 1)) | kCommonSampleFields,
+  kEverySampleField = (1u << 18) - 1,
 };
 
 /// Field name for a single SampleField bit ("theta_deg", ...), or "" if unknown.
@@ -51,7 +55,11 @@ void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::str
 ///  "delta_deg":..,"v":..,"x_stat":..,"w_stat":..,"x_dyn":..,"w_dyn":..,"A":..,"level":..}
 /// (`v` here is the normalised velocity feature, as the algorithm names it.)
 void encode_window(const WindowRecord& window, std::string* out);
-/// {"type":"event","v":1,"t":..,"event":"mark","label":".."} and the other EventKinds.
+/// {"type":"event","v":1,"t":..,"event":"mark","label":".."} and the other EventKinds;
+/// trial events: "event":"trial_start"|"trial_end","trial":index,"trials":count,
+/// "subject":..,"condition":..,"task":..,"load_kg":..,"seconds":..; protocol events:
+/// "event":"protocol","state":"start"|"end"|"abort"|"interrupt","label":..,"trial":..,
+/// "trials":..,"subject":..,"condition":..,"task":...
 void encode_event(const EventRecord& event, std::string* out);
 
 /// Why a stream wrote its `end` record.

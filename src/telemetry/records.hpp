@@ -106,6 +106,9 @@ enum class EventKind : uint8_t {
   /// `FILE:LINE: message` of the step it stopped at (abort, interrupt); trial = the
   /// trial in progress (index 0 when none).
   kProtocol = 9,
+  /// Simulator: the subject wears the exoskeleton (value 1) or not (0, a NO EXO
+  /// condition: the exoskeleton's torque does not reach the arm).
+  kWorn = 10,
 };
 
 /// State of a protocol run in a kProtocol event (its `value`).

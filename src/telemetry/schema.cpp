@@ -41,7 +41,7 @@ constexpr FieldDoc kHeaderFields[] = {
     {"fields", "array of string", nullptr, false,
      "per-arm sample fields this stream carries, in their order in a sample",
      "theta_deg|theta_dot_dps|level_cmd|level|spring_mm|tau_Nm|q_deg|omega_dps|phi_deg|tau_des_Nm|"
-     "tau_j_Nm|tau_m_Nm|current_A|gamma_rad|inhibited|enabled"},
+     "tau_j_Nm|tau_m_Nm|current_A|gamma_rad|inhibited|enabled|effort_Nm|load_kg"},
     {"seed", "integer", nullptr, false, "seed of the simulator and of randomised protocols"},
     {"subject", "string", nullptr, true, "pseudonymous subject id"},
     {"start_wall_time", "string", nullptr, true, "wall-clock start time, ISO 8601 UTC"},
@@ -76,6 +76,11 @@ constexpr FieldDoc kArmFields[] = {
     {"gamma_rad", "number", "rad", true, "Flexos: SEA deflection γ = θ − q"},
     {"inhibited", "boolean", nullptr, false, "Flexos: assistance inhibited because the user bent down"},
     {"enabled", "boolean", nullptr, false, "Flexos: motors enabled"},
+    {"effort_Nm", "number", "N·m", true,
+     "simulated subject: torque the subject's own shoulder supplies to follow the task, arm "
+     "and load gravity plus inertia minus the exoskeleton's torque; positive = flexor "
+     "effort, negative = extensor effort; null on real hardware (unknown)"},
+    {"load_kg", "number", "kg", true, "simulated subject: load this arm carries (0 on real hardware)"},
 };
 
 constexpr FieldDoc kSampleFields[] = {
@@ -84,7 +89,7 @@ constexpr FieldDoc kSampleFields[] = {
     {"t", "number", "s", false, "session time of the control tick (tick / loop_rate_Hz)"},
     {"seq", "integer", nullptr, false,
      "tick / (loop_rate_Hz / rate_Hz): consecutive in a stream, a gap means lost samples"},
-    {"mode", "string", nullptr, false, "operating mode", "off|fixed|adaptive"},
+    {"mode", "string", nullptr, false, "operating mode", "off|fixed|adaptive|transparent"},
     {"left", "object", nullptr, false,
      "left arm: the stream's selected fields, in this order", nullptr, nullptr, kArmFields},
     {"right", "object", nullptr, false,
@@ -116,8 +121,12 @@ constexpr FieldDoc kEventFields[] = {
     {"type", "string", nullptr, false, "record type", "event"},
     {"v", "integer", nullptr, false, "telemetry schema version"},
     {"t", "number", "s", false, "session time of the tick the event happened at"},
-    {"event", "string", nullptr, false, "what happened", "mark|mode|level|param|enable|ff|calibration"},
-    {"label", "string", nullptr, false, "the operator's mark label", nullptr, "event == mark"},
+    {"event", "string", nullptr, false, "what happened",
+     "mark|mode|level|param|enable|ff|calibration|trial_start|trial_end|protocol|worn"},
+    {"label", "string", nullptr, false,
+     "mark: the operator's mark label; protocol: the protocol's name (start, end) or "
+     "FILE:LINE: message of the step it stopped at (abort, interrupt)",
+     nullptr, "event == mark or event == protocol"},
     {"mode", "string", nullptr, false, "the new operating mode", "off|fixed|adaptive|transparent",
      "event == mode"},
     {"arm", "string", nullptr, false, "arm whose level was commanded", "left|right|both",
@@ -135,6 +144,25 @@ constexpr FieldDoc kEventFields[] = {
     {"left_offset_deg", "number", "deg", true, "Flexos: left arm IMU zero in force", nullptr, "event == calibration"},
     {"right_offset_deg", "number", "deg", true, "Flexos: right arm IMU zero in force", nullptr,
      "event == calibration"},
+    {"state", "string", nullptr, false,
+     "protocol: the run started, ended normally, was aborted by an error or interrupted by the "
+     "operator (start|end|abort|interrupt); worn (simulator): the subject wears the exoskeleton (on) "
+     "or works without it (off: its torque does not reach the arm)",
+     "start|end|abort|interrupt|on|off", "event == protocol or event == worn"},
+    {"trial", "integer", nullptr, false,
+     "1-based trial number within the protocol run (0: not in a run, or no trial in progress)", nullptr,
+     "event == trial_start, trial_end or protocol"},
+    {"trials", "integer", nullptr, false, "trials in the protocol run (0: not in a run)", nullptr,
+     "event == trial_start, trial_end or protocol"},
+    {"subject", "string", nullptr, false, "pseudonymous subject id", nullptr,
+     "event == trial_start, trial_end or protocol"},
+    {"condition", "string", nullptr, false, "condition name (\"\" when none)", nullptr,
+     "event == trial_start, trial_end or protocol"},
+    {"task", "string", nullptr, false, "task name of the task library (\"\" when none)", nullptr,
+     "event == trial_start, trial_end or protocol"},
+    {"load_kg", "number", "kg", true, "load the subject handles in the trial", nullptr,
+     "event == trial_start or trial_end"},
+    {"seconds", "number", "s", true, "planned trial duration", nullptr, "event == trial_start or trial_end"},
 };
 
 constexpr FieldDoc kDropsFields[] = {
@@ -163,7 +191,10 @@ constexpr RecordDoc kRecords[] = {
      kSampleFields},
     {"window", "the adaptive algorithm's result for one closed window of one arm",
      kWindowFields},
-    {"event", "a mark, mode change, level command or parameter change", kEventFields},
+    {"event",
+     "a mark, mode change, level command, parameter change, Flexos enable, feed-forward or "
+     "calibration, trial start or end, or a protocol run's start, end, abort or interrupt",
+     kEventFields},
     {"drops", "records lost because the writer fell behind (at most one per drain pass)",
      kDropsFields},
     {"end", "the last record of a stream", kEndFields},

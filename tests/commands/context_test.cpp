@@ -230,6 +230,40 @@ TEST(Context, WaitFailsOnceTheLoopHasStopped) {
   context.finish();
 }
 
+TEST(Context, AnInterruptEndsAWaitAndTheNextCommandsApplyWhereTheLoopIs) {
+  Session session(loop_options(1000, true), 0.05);
+  Context& context = session.context;
+  session.loop.start();
+  ASSERT_TRUE(context.wait(2.0).ok());
+  ASSERT_EQ(session.loop.completed(), 2050u);
+  context.interrupt_signal.store(2);
+  const Status waited = context.wait(1000.0);
+  EXPECT_EQ(waited.message(), "interrupted");
+  EXPECT_EQ(session.loop.completed(), 2050u) << "an interrupt already set runs no further slice";
+  EXPECT_EQ(context.stamp(), 2050u) << "the rest of the wait is dropped";
+  context.interrupt_signal.store(0);
+  ASSERT_TRUE(context.send(device_command(CommandKind::kSetMode)).ok());
+  ASSERT_TRUE(context.wait(0.01).ok());
+  EXPECT_EQ(arrival_ticks(session.rig.device), (std::vector<uint64_t>{2050}));
+  context.finish();
+}
+
+TEST(Context, AWaitInSlicesRunsExactlyTheTicksOfOneWait) {
+  for (double seconds : {0.0, 0.0005, 0.999, 1.0, 1.001, 7.3}) {
+    SCOPED_TRACE(std::to_string(seconds) + " s");
+    Session session(loop_options(1000, true), 0.05);
+    Context& context = session.context;
+    session.loop.start();
+    ASSERT_TRUE(context.wait(seconds).ok());
+    const uint64_t expected = 50 + static_cast<uint64_t>(std::llround(seconds * 1000));
+    EXPECT_EQ(session.loop.completed(), expected);
+    EXPECT_EQ(session.rig.device.updates, expected);
+    EXPECT_EQ(session.rig.device.tick_gaps, 0u);
+    EXPECT_EQ(context.stamp(), expected);
+    context.finish();
+  }
+}
+
 TEST(Context, FinishStopsTheLoopAtTheTimelineAndClosesEveryStreamOnce) {
   Session session(loop_options(1000, true), 0.05);
   Context& context = session.context;

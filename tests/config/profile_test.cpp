@@ -56,7 +56,7 @@ TEST(ParseProfile, RefusesBadInputNamingWhereItIs) {
       {"not an object", "[1, 2]", "p.json: expected a JSON object"},
       {"unknown root member", profile_text("", R"(, "extra": 1)"), "p.json: extra: unknown member (expected schema, device, params, tables, calibration)"},
       {"wrong schema", R"({"schema": "exoctl-profile/2", "device": "hpulse", "params": {}})", "p.json: schema: expected \"exoctl-profile/1\", got \"exoctl-profile/2\""},
-      {"unknown device", R"({"schema": "exoctl-profile/1", "device": "robot", "params": {}})", "p.json: device: unknown device 'robot' (hpulse or flexos)"},
+      {"unknown device", R"({"schema": "exoctl-profile/1", "device": "robot", "params": {}})", "p.json: device: unknown device 'robot' (hpulse, flexos or tasks)"},
       {"no schema", R"({"device": "hpulse", "params": {}})", "p.json: missing member 'schema'"},
       {"no device", R"({"schema": "exoctl-profile/1", "params": {}})", "p.json: missing member 'device'"},
       {"no params", R"({"schema": "exoctl-profile/1", "device": "hpulse"})", "p.json: missing member 'params'"},

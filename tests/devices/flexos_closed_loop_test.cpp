@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/rig_config.hpp"
 #include "src/devices/flexos/flexos_device.hpp"
 #include "src/hal/sim/flexos_sim_hal.hpp"
 #include "tests/devices/flexos_shipped_profile.hpp"
@@ -402,8 +403,8 @@ TEST(FlexosClosedLoop, ShippedProfileBindsEveryKeyExactlyOnce) {
   ParamTable params;
   ASSERT_TRUE(device.configure(profile, &params).ok());
   ASSERT_TRUE(hal.configure(profile, &params).ok());
-  double command_lead_s = 0;  // the runtime's own key
-  params.add("loop.command_lead_s", "s", false, &command_lead_s, kRuntimeOwner);
+  RuntimeParams runtime;  // the runtime's and the console's own keys
+  runtime.register_in(profile, &params);
   const Status bound = params.bind(profile, /*refuse_unknown=*/true);
   EXPECT_TRUE(bound.ok()) << bound.message();
   for (const auto& [key, param] : profile.params) {

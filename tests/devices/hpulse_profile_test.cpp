@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "runtime/rig_config.hpp"
 #include "src/devices/hpulse/hpulse_device.hpp"
 #include "src/hal/sim/sim_hal.hpp"
 #include "tests/devices/shipped_profile.hpp"
@@ -21,11 +22,11 @@ TEST(HpulseProfile, ShippedProfileBindsEveryKeyExactlyOnceWithNoUnknownKey) {
   ParamTable params;
   ASSERT_TRUE(device.configure(profile, &params).ok());
   ASSERT_TRUE(hal.configure(profile, &params).ok());
-  double command_lead_s = 0;  // the runtime's key
-  params.add("loop.command_lead_s", "s", false, &command_lead_s, kRuntimeOwner);
+  RuntimeParams runtime;  // the runtime's and the console's own keys
+  runtime.register_in(profile, &params);
   const Status status = params.bind(profile, /*refuse_unknown=*/true);
   EXPECT_TRUE(status.ok()) << status.message();
-  EXPECT_EQ(command_lead_s, 0.05);
+  EXPECT_EQ(runtime.command_lead_s, 0.05);
   std::map<std::string, int> count;
   for (const ParamBinding& binding : params.bindings()) ++count[binding.key];
   EXPECT_EQ(count.size(), profile.params.size());

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the built exoctl as a user would (a shell command line), capturing stdout,
 // stderr and the exit code.
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -54,6 +55,11 @@ class ScratchDir {
 
 inline std::string exoctl_path() { return std::string(EXO_BINARY_DIR) + "/exoctl"; }
 
+/// The program finds its profiles beside its own tree; a build directory outside the
+/// source tree has none, so every e2e run points it at the source tree's (unless the
+/// caller already chose a directory).
+inline const bool kProfileDirChosen = setenv("EXOCTL_PROFILE_DIR", EXO_SOURCE_DIR "/profiles", 0) == 0;
+
 inline std::string shell_quote(const std::string& word) {
   std::string quoted = "'";
   for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -78,6 +84,38 @@ inline RunResult run_exoctl(const ScratchDir& dir, const std::vector<std::string
   result.out = read_file(dir / "stdout.txt");
   result.err = read_file(dir / "stderr.txt");
   return result;
+}
+
+/// Starts `exoctl ARGS` in `dir` without waiting for it (stdin /dev/null, stdout and
+/// stderr to stdout.txt and stderr.txt there); returns its process id (-1 on failure).
+inline pid_t spawn_exoctl(const ScratchDir& dir, const std::vector<std::string>& args) {
+  const std::string program = exoctl_path();
+  const std::string out_path = (dir / "stdout.txt").string();
+  const std::string err_path = (dir / "stderr.txt").string();
+  std::vector<std::string> words = {program};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  if (chdir(dir.path().c_str()) != 0) _exit(127);
+  const int in = open("/dev/null", O_RDONLY);
+  const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (in < 0 || out < 0 || err < 0) _exit(127);
+  dup2(in, 0);
+  dup2(out, 1);
+  dup2(err, 2);
+  execv(program.c_str(), argv.data());
+  _exit(127);
+}
+
+/// Waits for a spawned exoctl; its exit code (128 + signal if a signal ended it).
+inline int wait_exoctl(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 /// Splits NDJSON text into parsed records; a line that does not parse fails the caller's check.

@@ -328,5 +328,34 @@ TEST(FormatArmTorqueReport, WidensAColumnForAWideNumberAndKeepsItRightAligned) {
   EXPECT_EQ(lines[1].substr(lines[1].size() - 12), " 12345678.00");
 }
 
+TEST(ArmModelInertia, StraightArmIsTheSumOfTwoRodsAndTwoPointMassesAboutTheShoulder) {
+  const ArmModelConfig config = paper_arm_config();
+  const double upper_m = 0.1735 * 1.80, forearm_m = 0.1572 * 1.80, hand_m = 0.1054 * 1.80;
+  const double upper_kg = 0.0264 * 75, forearm_kg = 0.01531 * 75, hand_kg = 0.00612 * 75;
+  const double hand_com_m = upper_m + forearm_m + hand_m / 3;
+  const double expected_kg_m2 =
+      upper_kg * (upper_m * upper_m / 12 + std::pow(upper_m / 2, 2)) +
+      forearm_kg * (forearm_m * forearm_m / 12 + std::pow(upper_m + forearm_m / 2, 2)) +
+      (hand_kg + kPaperLoadKg) * hand_com_m * hand_com_m;
+  EXPECT_NEAR(shoulder_inertia_kg_m2(config, kPaperSubject, 0, kPaperLoadKg), expected_kg_m2, 1e-12);
+}
+
+TEST(ArmModelInertia, FlexingTheElbowOrDroppingTheLoadLowersIt) {
+  const ArmModelConfig config = paper_arm_config();
+  const double straight = shoulder_inertia_kg_m2(config, kPaperSubject, 0, 0);
+  EXPECT_GT(straight, 0.4);  // about 0.5 kg·m² for the paper's subject
+  EXPECT_LT(straight, 0.6);
+  EXPECT_LT(shoulder_inertia_kg_m2(config, kPaperSubject, 90, 0), straight);
+  EXPECT_LT(shoulder_inertia_kg_m2(config, kPaperSubject, 0, 0), shoulder_inertia_kg_m2(config, kPaperSubject, 0, 1));
+  // Elbow at 90 deg: the forearm's points lie at sqrt(L1² + s²) from the shoulder.
+  const double upper_m = 0.1735 * 1.80, forearm_m = 0.1572 * 1.80, hand_m = 0.1054 * 1.80;
+  const double upper_kg = 0.0264 * 75, forearm_kg = 0.01531 * 75, hand_kg = 0.00612 * 75;
+  const double expected_kg_m2 =
+      upper_kg * (upper_m * upper_m / 12 + std::pow(upper_m / 2, 2)) +
+      forearm_kg * (forearm_m * forearm_m / 12 + upper_m * upper_m + std::pow(forearm_m / 2, 2)) +
+      hand_kg * (upper_m * upper_m + std::pow(forearm_m + hand_m / 3, 2));
+  EXPECT_NEAR(shoulder_inertia_kg_m2(config, kPaperSubject, 90, 0), expected_kg_m2, 1e-12);
+}
+
 }  // namespace
 }  // namespace exo

@@ -25,11 +25,26 @@ void expect_same(const RecordFields& fast, const RecordFields& reference) {
   expect_same(fast.label, reference.label, "label");
   expect_same(fast.arm, reference.arm, "arm");
   expect_same(fast.level, reference.level, "level");
+  expect_same(fast.trial, reference.trial, "trial");
+  expect_same(fast.trials, reference.trials, "trials");
+  expect_same(fast.subject, reference.subject, "subject");
+  expect_same(fast.condition, reference.condition, "condition");
+  expect_same(fast.task, reference.task, "task");
+  expect_same(fast.load_kg, reference.load_kg, "load_kg");
+  expect_same(fast.seconds, reference.seconds, "seconds");
+  expect_same(fast.state, reference.state, "state");
   for (size_t a = 0; a < fast.arms.size(); ++a) {
     SCOPED_TRACE(a == 0 ? "left" : "right");
-    EXPECT_EQ(fast.arms[a].kind, reference.arms[a].kind);
-    expect_same(fast.arms[a].theta_deg, reference.arms[a].theta_deg, "theta_deg");
-    expect_same(fast.arms[a].theta_dot_dps, reference.arms[a].theta_dot_dps, "theta_dot_dps");
+    const ArmFields& f = fast.arms[a];
+    const ArmFields& r = reference.arms[a];
+    EXPECT_EQ(f.kind, r.kind);
+    expect_same(f.theta_deg, r.theta_deg, "theta_deg");
+    expect_same(f.theta_dot_dps, r.theta_dot_dps, "theta_dot_dps");
+    expect_same(f.level, r.level, "arm level");
+    expect_same(f.tau_Nm, r.tau_Nm, "tau_Nm");
+    expect_same(f.tau_des_Nm, r.tau_des_Nm, "tau_des_Nm");
+    expect_same(f.tau_j_Nm, r.tau_j_Nm, "tau_j_Nm");
+    expect_same(f.effort_Nm, r.effort_Nm, "effort_Nm");
   }
 }
 
@@ -55,6 +70,13 @@ TEST(ParseRecord, FastPathTakesTheEncodersLinesAndAgreesWithNlohmann) {
       {encoded_sample(), true},
       {R"({"type":"window","arm":"left","k":3,"t":18,"v":0.25,"A":-0.5,"level":6})", true},
       {R"({"type":"event","v":1,"t":0.5,"event":"mark","label":"task A"})", true},
+      {R"({"type":"event","v":1,"t":2,"event":"trial_start","trial":3,"trials":36,"subject":"S01",)"
+       R"("condition":"EXO-Fixed","task":"D","load_kg":0,"seconds":120})",
+       true},
+      {R"({"type":"event","v":1,"t":2,"event":"protocol","state":"abort","label":"p:3: x"})", true},
+      {R"({"type":"sample","t":1,"left":{"level":4,"tau_Nm":2.5,"effort_Nm":null,"load_kg":3},)"
+       R"("right":{"tau_des_Nm":4.5,"tau_j_Nm":4.25,"effort_Nm":-1.5}})",
+       true},
       {R"(  { "type" : "sample" , "t" : -0 , "left" : { "theta_deg" : 1E2 , "x" : true } }  )",
        true},
       {R"({"type":"sample","t":0.5e-3,"left":{"theta_deg":null,"theta_dot_dps":"fast"}})", true},
@@ -94,6 +116,33 @@ TEST(ParseRecord, EncoderSampleGivesItsNumbersExactly) {
   EXPECT_EQ(fields.arms[1].theta_deg.number, 0.1 + 0.2);
   EXPECT_EQ(fields.arms[1].theta_dot_dps.number, 3e300);
   EXPECT_TRUE(fields.level.is(Kind::kAbsent));
+}
+
+TEST(ParseRecord, TrialEventAndEffortSampleGiveTheirMembers) {
+  RecordFields fields;
+  std::string error;
+  ASSERT_TRUE(parse_record(
+      R"({"type":"event","t":2,"event":"trial_end","trial":3,"trials":36,"subject":"S01",)"
+      R"("condition":"NO EXO","task":"F","load_kg":1.5,"seconds":120})",
+      &fields, &error));
+  EXPECT_EQ(fields.trial.number, 3);
+  EXPECT_EQ(fields.trials.number, 36);
+  EXPECT_EQ(fields.subject.text, "S01");
+  EXPECT_EQ(fields.condition.text, "NO EXO");
+  EXPECT_EQ(fields.task.text, "F");
+  EXPECT_EQ(fields.load_kg.number, 1.5);
+  EXPECT_EQ(fields.seconds.number, 120);
+  ASSERT_TRUE(parse_record(
+      R"({"type":"sample","t":1,"left":{"level":4,"tau_Nm":2.5,"effort_Nm":null},)"
+      R"("right":{"tau_des_Nm":4.5,"tau_j_Nm":4.25,"effort_Nm":-1.5}})",
+      &fields, &error));
+  EXPECT_TRUE(fields.trial.is(Kind::kAbsent));
+  EXPECT_EQ(fields.arms[0].level.number, 4);
+  EXPECT_EQ(fields.arms[0].tau_Nm.number, 2.5);
+  EXPECT_TRUE(fields.arms[0].effort_Nm.is(Kind::kNull));
+  EXPECT_EQ(fields.arms[1].tau_des_Nm.number, 4.5);
+  EXPECT_EQ(fields.arms[1].tau_j_Nm.number, 4.25);
+  EXPECT_EQ(fields.arms[1].effort_Nm.number, -1.5);
 }
 
 TEST(ParseRecord, FieldsOfThePreviousLineAreCleared) {

@@ -43,7 +43,7 @@ struct Output {
 
 Output report(const std::string& path, bool json) {
   std::ostringstream out, err;
-  const int code = run_report({path, json}, out, err);
+  const int code = run_report({path, json, ""}, out, err);
   return {code, out.str(), err.str()};
 }
 
@@ -160,7 +160,7 @@ TEST(RunReport, BadInputGivesItsExitCodeAndFileLine) {
 TEST(RunReport, FailedWriteGivesIoErr) {
   std::ostringstream out, err;
   out.setstate(std::ios::badbit);
-  EXPECT_EQ(run_report({write_temp_file("write.ndjson", kHandMade), false}, out, err), kExitIoErr);
+  EXPECT_EQ(run_report({write_temp_file("write.ndjson", kHandMade), false, ""}, out, err), kExitIoErr);
   EXPECT_EQ(err.str(), "report: cannot write the output\n");
 }
 

@@ -16,8 +16,11 @@
 #include <vector>
 
 #include "runtime/alloc_counter.hpp"
+#include "src/devices/flexos/flexos_device.hpp"
 #include "src/devices/hpulse/hpulse_device.hpp"
+#include "src/hal/sim/flexos_sim_hal.hpp"
 #include "src/hal/sim/sim_hal.hpp"
+#include "tests/devices/flexos_shipped_profile.hpp"
 #include "tests/commands/fake_rig.hpp"
 #include "tests/devices/record_sink.hpp"
 #include "tests/devices/shipped_profile.hpp"
@@ -309,6 +312,110 @@ TEST(ControlLoop, PushesAnEventForEachMarkModeLevelAndParamAtItsTick) {
     }
   }
   loop.stop();
+}
+
+TrialInfo trial_info(int index, const char* task) {
+  TrialInfo trial;
+  std::memcpy(trial.subject.data(), "S07", 3);
+  std::memcpy(trial.condition.data(), "EXO-Fixed", 9);
+  std::memcpy(trial.task.data(), task, std::strlen(task));
+  trial.index = index;
+  trial.count = 36;
+  trial.load_kg = 2.5;
+  trial.seconds = 120;
+  return trial;
+}
+
+TEST(ControlLoop, TrialAndProtocolCommandsBecomeEventsCarryingTheirTrialAtTheirTick) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  LoopCommand protocol = with_label(command_at(2, CommandKind::kProtocol), "overhead.protocol");
+  protocol.value = static_cast<double>(ProtocolState::kStart);
+  LoopCommand start = command_at(3, CommandKind::kTrialStart);
+  start.trial = trial_info(3, "D");
+  LoopCommand end = command_at(7, CommandKind::kTrialEnd);
+  end.trial = trial_info(3, "D");
+  LoopCommand abort = with_label(command_at(8, CommandKind::kProtocol), "p.protocol:4: stopped");
+  abort.value = static_cast<double>(ProtocolState::kAbort);
+  abort.trial = trial_info(4, "E");
+  for (const LoopCommand& command : {protocol, start, end, abort}) ASSERT_TRUE(loop.enqueue(command));
+  loop.start();
+  run_to(loop, 12);
+  const std::vector<Record> events = of_kind(drain(loop), RecordKind::kEvent);
+  loop.stop();
+  ASSERT_EQ(events.size(), 4u);
+  const struct {
+    EventKind kind;
+    uint64_t tick;
+    const char* label;
+    double value;
+    int index;
+    const char* task;
+  } expected[] = {
+      {EventKind::kProtocol, 2, "overhead.protocol", static_cast<double>(ProtocolState::kStart), 0, ""},
+      {EventKind::kTrialStart, 3, "", 0, 3, "D"},
+      {EventKind::kTrialEnd, 7, "", 0, 3, "D"},
+      {EventKind::kProtocol, 8, "p.protocol:4: stopped", static_cast<double>(ProtocolState::kAbort), 4, "E"},
+  };
+  for (size_t i = 0; i < events.size(); ++i) {
+    SCOPED_TRACE("event " + std::to_string(i));
+    const EventRecord& event = events[i].event;
+    EXPECT_EQ(event.kind, expected[i].kind);
+    EXPECT_EQ(event.tick, expected[i].tick);
+    EXPECT_EQ(std::string(event.label.data()), expected[i].label);
+    EXPECT_EQ(event.value, expected[i].value);
+    EXPECT_EQ(event.trial.index, expected[i].index);
+    EXPECT_EQ(std::string(event.trial.task.data()), expected[i].task);
+    if (expected[i].index != 0) {
+      EXPECT_EQ(std::string(event.trial.subject.data()), "S07");
+      EXPECT_EQ(std::string(event.trial.condition.data()), "EXO-Fixed");
+      EXPECT_EQ(event.trial.count, 36);
+      EXPECT_EQ(event.trial.load_kg, 2.5);
+      EXPECT_EQ(event.trial.seconds, 120);
+    }
+  }
+  // Events only: neither the device nor the hal saw them.
+  EXPECT_TRUE(rig.device.arrivals.all().empty());
+  EXPECT_TRUE(rig.hal.arrivals.all().empty());
+}
+
+TEST(ControlLoop, SimLoadGoesToTheHalAndLeavesNoEvent) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  LoopCommand load = command_at(4, CommandKind::kSimLoad);
+  load.a = 3.0;
+  load.arms = ArmMask::only(Arm::kRight);
+  ASSERT_TRUE(loop.enqueue(load));
+  loop.start();
+  run_to(loop, 8);
+  const std::vector<Record> events = of_kind(drain(loop), RecordKind::kEvent);
+  loop.stop();
+  EXPECT_TRUE(events.empty());
+  const std::vector<Arrival> arrivals = rig.hal.arrivals.all();
+  ASSERT_EQ(arrivals.size(), 1u);
+  EXPECT_EQ(arrivals[0].kind, CommandKind::kSimLoad);
+  EXPECT_EQ(arrivals[0].tick, 4u);
+  EXPECT_EQ(arrivals[0].value, 3.0);
+  EXPECT_FALSE(arrivals[0].arms.left);
+}
+
+TEST(ControlLoop, AnUnknownEffortIsPassedOnAsNaNAndNotCounted) {
+  FakeRig rig;  // its hal fills no effort: the frame's default, unknown
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  loop.want_samples(true);
+  loop.start();
+  run_to(loop, 10);
+  const std::vector<Record> samples = of_kind(drain(loop), RecordKind::kSample);
+  const LoopStatus status = loop.status();
+  loop.stop();
+  ASSERT_FALSE(samples.empty());
+  EXPECT_TRUE(std::isnan(samples.back().sample.arm[0].effort_Nm));
+  EXPECT_EQ(samples.back().sample.arm[0].load_kg, 0.0);
+  for (const LoopStatus::EffortTotals& totals : status.effort) {
+    EXPECT_EQ(totals.samples, 0u);
+    EXPECT_EQ(totals.flexor_sq_sum_Nm2, 0.0);
+    EXPECT_EQ(totals.extensor_sq_sum_Nm2, 0.0);
+  }
 }
 
 TEST(ControlLoop, SetParamWritesThroughTheTableAndNotifiesOnlyItsOwner) {
@@ -684,6 +791,107 @@ TEST(ControlLoop, RunsTheHpulseDeviceOnTheSimulatorTickForTickLikeTheHandWritten
   if (kAllocCounterAvailable) {
     EXPECT_EQ(allocations_after, allocations_before) << "the loop thread allocated";
   }
+}
+
+TEST(ControlLoop, CopiesTheSimulatedEffortAndLoadIntoSamplesAndSumsTheirSquaresPerArm) {
+  const Profile profile = shipped_hpulse_profile();
+  HpulseRig rig(profile, 3);
+  LoopOptions options = fast_options();
+  options.ring_capacity = 1 << 13;
+  ControlLoop loop(rig.device, rig.hal, rig.params, options);
+  loop.want_samples(true);
+  LoopCommand load = command_at(0, CommandKind::kSimLoad);
+  load.a = 2.0;
+  load.arms = ArmMask::only(Arm::kLeft);
+  ASSERT_TRUE(loop.enqueue(hold_at(0, 90.0)));
+  ASSERT_TRUE(loop.enqueue(load));
+  LoopCommand start = command_at(100, CommandKind::kTrialStart);
+  start.trial = trial_info(1, "D");
+  ASSERT_TRUE(loop.enqueue(start));
+  ASSERT_TRUE(loop.enqueue(param_at(2000, rig.params, "subject.mass_kg", 30.0)));
+  ASSERT_TRUE(loop.enqueue(param_at(2000, rig.params, "spring.peak_torque_min_Nm", 6.0)));
+  ASSERT_TRUE(loop.enqueue(hold_at(2000, 10.0)));
+  constexpr uint64_t kTicks = 5000;
+  const int64_t allocations_before = alloc_counter_loop_allocations();
+  loop.start();
+  run_to(loop, kTicks);
+  const int64_t allocations_after = alloc_counter_loop_allocations();
+  const std::vector<Record> records = drain(loop);
+  const LoopStatus status = loop.status();
+  loop.stop();
+
+  const std::vector<Record> samples = of_kind(records, RecordKind::kSample);
+  ASSERT_EQ(samples.size(), kTicks);
+  std::array<LoopStatus::EffortTotals, kArmCount> expected{};
+  for (const Record& record : samples) {
+    for (size_t arm = 0; arm < 2; ++arm) {
+      const double effort = record.sample.arm[arm].effort_Nm;
+      ASSERT_FALSE(std::isnan(effort));
+      (effort > 0 ? expected[arm].flexor_sq_sum_Nm2 : expected[arm].extensor_sq_sum_Nm2) += effort * effort;
+      ++expected[arm].samples;
+    }
+  }
+  for (size_t arm = 0; arm < 2; ++arm) {
+    SCOPED_TRACE("arm " + std::to_string(arm));
+    EXPECT_EQ(status.effort[arm].samples, kTicks);
+    EXPECT_DOUBLE_EQ(status.effort[arm].flexor_sq_sum_Nm2, expected[arm].flexor_sq_sum_Nm2);
+    EXPECT_DOUBLE_EQ(status.effort[arm].extensor_sq_sum_Nm2, expected[arm].extensor_sq_sum_Nm2);
+    EXPECT_GT(status.effort[arm].flexor_sq_sum_Nm2, 0.0);
+  }
+  // Held at 90 deg the shoulder lifts; at 10 deg a level-0 spring of 6 N·m peak
+  // outweighs a 30 kg subject's arm (the right one, without the load): extensor effort.
+  EXPECT_GT(samples[1999].sample.arm[1].effort_Nm, 0.0);
+  EXPECT_LT(samples.back().sample.arm[1].effort_Nm, 0.0);
+  EXPECT_GT(status.effort[1].extensor_sq_sum_Nm2, 0.0);
+  EXPECT_EQ(samples.back().sample.arm[0].load_kg, 2.0);
+  EXPECT_EQ(samples.back().sample.arm[1].load_kg, 0.0);
+  EXPECT_GT(samples[1999].sample.arm[0].effort_Nm, samples[1999].sample.arm[1].effort_Nm);
+  const std::vector<Record> events = of_kind(records, RecordKind::kEvent);
+  ASSERT_EQ(events.size(), 3u);  // the trial start and the two param changes
+  EXPECT_EQ(events[0].event.kind, EventKind::kTrialStart);
+  EXPECT_EQ(std::string(events[0].event.trial.task.data()), "D");
+  if (kAllocCounterAvailable) {
+    EXPECT_EQ(allocations_after, allocations_before) << "the loop thread allocated";
+  }
+}
+
+TEST(ControlLoop, FlexosGravityCompensationLowersTheSimulatedEffort) {
+  const Profile profile = shipped_flexos_profile();
+  std::array<double, 2> mean_effort_Nm{};
+  for (const bool enabled : {false, true}) {
+    SCOPED_TRACE(enabled ? "enabled, fixed level 6" : "disabled");
+    FlexosDevice device;
+    FlexosSimHal hal(11);
+    ParamTable params;
+    ASSERT_TRUE(device.configure(profile, &params).ok());
+    ASSERT_TRUE(hal.configure(profile, &params).ok());
+    LoopOptions options = fast_options();
+    options.ring_capacity = 1 << 13;
+    ControlLoop loop(device, hal, params, options);
+    loop.want_samples(true);
+    LoopCommand calibrate = command_at(0, CommandKind::kCalibrateImu);
+    calibrate.value = 1.0;
+    ASSERT_TRUE(loop.enqueue(calibrate));
+    ASSERT_TRUE(loop.enqueue(hold_at(1100, 90.0)));
+    if (enabled) {
+      LoopCommand enable = command_at(1100, CommandKind::kEnable);
+      enable.flag = true;
+      ASSERT_TRUE(loop.enqueue(enable));
+      ASSERT_TRUE(loop.enqueue(mode_at(1100, Mode::kFixed)));
+      ASSERT_TRUE(loop.enqueue(level_at(1100, 6, ArmMask::both())));
+    }
+    constexpr uint64_t kTicks = 5100;  // 0.5 s blend to 90 deg, 2 s ramp to 5 N·m
+    loop.start();
+    run_to(loop, kTicks);
+    const std::vector<Record> samples = of_kind(drain(loop), RecordKind::kSample);
+    loop.stop();
+    ASSERT_EQ(samples.size(), kTicks);
+    double sum_Nm = 0;
+    for (size_t i = kTicks - 1000; i < kTicks; ++i) sum_Nm += samples[i].sample.arm[0].effort_Nm;
+    mean_effort_Nm[enabled ? 1 : 0] = sum_Nm / 1000;
+  }
+  EXPECT_NEAR(mean_effort_Nm[0], 11.11, 0.05);  // the horizontal arm's gravity torque
+  EXPECT_NEAR(mean_effort_Nm[0] - mean_effort_Nm[1], 5.0, 0.2);  // relieved by τmax_g = 5 N·m
 }
 
 }  // namespace

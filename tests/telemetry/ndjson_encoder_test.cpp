@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "src/core/rng.hpp"
+#include "src/core/sensor_frame.hpp"
 
 namespace exo {
 namespace {
@@ -63,6 +64,8 @@ Sample random_sample(Rng* rng) {
     arm.level = static_cast<int>(rng->next() % 8) - 1;
     arm.spring_mm = rng->uniform(0, 12);
     arm.tau_Nm = random_double(rng);
+    arm.effort_Nm = random_double(rng);
+    arm.load_kg = rng->uniform(0, 20);
   }
   return sample;
 }
@@ -74,13 +77,15 @@ void expect_number(const json& value, double expected) {
 }
 
 void expect_arm(const json& arm, const ArmSample& expected) {
-  ASSERT_EQ(arm.size(), 6u) << arm;
+  ASSERT_EQ(arm.size(), 8u) << arm;
   expect_number(arm["theta_deg"], expected.theta_deg);
   expect_number(arm["theta_dot_dps"], expected.theta_dot_dps);
   EXPECT_EQ(arm["level_cmd"].get<int>(), expected.level_cmd);
   EXPECT_EQ(arm["level"].get<int>(), expected.level);
   expect_number(arm["spring_mm"], expected.spring_mm);
   expect_number(arm["tau_Nm"], expected.tau_Nm);
+  expect_number(arm["effort_Nm"], expected.effort_Nm);
+  expect_number(arm["load_kg"], expected.load_kg);
 }
 
 TEST(NdjsonEncoder, SampleRoundTripsEveryFieldExactly) {
@@ -117,6 +122,8 @@ TEST(NdjsonEncoder, SampleArmObjectsHoldOnlyTheSelectedFieldsInEnumOrder) {
   };
   Sample sample;
   sample.arm[0] = {10.5, -2.25, 3, 2, 4, 1.5};
+  sample.arm[0].effort_Nm = -0.75;
+  sample.arm[0].load_kg = 2;
   sample.arm[1] = {20, 0, 1, 1, 2, 0.5};
   const Case cases[] = {
       {0, "{}"},
@@ -124,9 +131,10 @@ TEST(NdjsonEncoder, SampleArmObjectsHoldOnlyTheSelectedFieldsInEnumOrder) {
       {kFieldTauNm | kFieldThetaDeg, "{\"theta_deg\":10.5,\"tau_Nm\":1.5}"},
       {kFieldLevel | kFieldLevelCmd, "{\"level_cmd\":3,\"level\":2}"},
       {kFieldSpringMm | kFieldThetaDotDps, "{\"theta_dot_dps\":-2.25,\"spring_mm\":4}"},
+      {kFieldLoadKg | kFieldEffortNm | kFieldThetaDeg, "{\"theta_deg\":10.5,\"effort_Nm\":-0.75,\"load_kg\":2}"},
       {kHpulseSampleFields,
        "{\"theta_deg\":10.5,\"theta_dot_dps\":-2.25,\"level_cmd\":3,\"level\":2,"
-       "\"spring_mm\":4,\"tau_Nm\":1.5}"},
+       "\"spring_mm\":4,\"tau_Nm\":1.5,\"effort_Nm\":-0.75,\"load_kg\":2}"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.fields);
@@ -164,9 +172,12 @@ TEST(NdjsonEncoder, NonFiniteNumbersBecomeNull) {
   sample.arm[0].theta_deg = kNaN;
   sample.arm[0].tau_Nm = kInf;
   sample.arm[1].spring_mm = -kInf;
+  sample.arm[0].effort_Nm = SensorFrame::kUnknownEffort;  // real hardware: unknown
   std::string line;
   encode_sample(sample, 0, kHpulseSampleFields, &line);
   const json parsed = parse_line(line);
+  EXPECT_TRUE(parsed["left"]["effort_Nm"].is_null());
+  EXPECT_TRUE(parsed["right"]["effort_Nm"].is_number());
   EXPECT_TRUE(parsed["left"]["theta_deg"].is_null());
   EXPECT_TRUE(parsed["left"]["tau_Nm"].is_null());
   EXPECT_TRUE(parsed["right"]["spring_mm"].is_null());
@@ -289,6 +300,28 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
   both.value = 6;
   EventRecord param = event_with_label(EventKind::kParam, "algo.window_s");
   param.value = 4.5;
+  TrialInfo trial;
+  std::memcpy(trial.subject.data(), "S01", 3);
+  std::memcpy(trial.condition.data(), "EXO-Fixed", 9);
+  std::memcpy(trial.task.data(), "D", 1);
+  trial.index = 3;
+  trial.count = 36;
+  trial.load_kg = 0;
+  trial.seconds = 120;
+  EventRecord trial_start = event_with_label(EventKind::kTrialStart, "");
+  trial_start.trial = trial;
+  EventRecord trial_end = trial_start;
+  trial_end.kind = EventKind::kTrialEnd;
+  trial_end.trial.load_kg = 2.5;
+  EventRecord protocol = event_with_label(EventKind::kProtocol, "overhead.protocol");
+  protocol.value = static_cast<double>(ProtocolState::kStart);
+  protocol.trial = trial;
+  EventRecord aborted = event_with_label(EventKind::kProtocol, "p.protocol:7: \"Z\" is not a task");
+  aborted.value = static_cast<double>(ProtocolState::kAbort);
+  EventRecord ended = protocol;
+  ended.value = static_cast<double>(ProtocolState::kEnd);
+  EventRecord interrupted = protocol;
+  interrupted.value = static_cast<double>(ProtocolState::kInterrupt);
   const Case cases[] = {
       {event_with_label(EventKind::kMark, "lift 1"),
        R"({"type":"event","v":1,"t":2.5,"event":"mark","label":"lift 1"})"},
@@ -298,6 +331,24 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
       {both, R"({"type":"event","v":1,"t":2.5,"event":"level","arm":"both","level":6})"},
       {param,
        R"({"type":"event","v":1,"t":2.5,"event":"param","key":"algo.window_s","value":4.5})"},
+      {trial_start,
+       R"({"type":"event","v":1,"t":2.5,"event":"trial_start","trial":3,"trials":36,"subject":"S01",)"
+       R"("condition":"EXO-Fixed","task":"D","load_kg":0,"seconds":120})"},
+      {trial_end,
+       R"({"type":"event","v":1,"t":2.5,"event":"trial_end","trial":3,"trials":36,"subject":"S01",)"
+       R"("condition":"EXO-Fixed","task":"D","load_kg":2.5,"seconds":120})"},
+      {protocol,
+       R"({"type":"event","v":1,"t":2.5,"event":"protocol","state":"start","label":"overhead.protocol",)"
+       R"("trial":3,"trials":36,"subject":"S01","condition":"EXO-Fixed","task":"D"})"},
+      {ended,
+       R"({"type":"event","v":1,"t":2.5,"event":"protocol","state":"end","label":"overhead.protocol",)"
+       R"("trial":3,"trials":36,"subject":"S01","condition":"EXO-Fixed","task":"D"})"},
+      {interrupted,
+       R"({"type":"event","v":1,"t":2.5,"event":"protocol","state":"interrupt","label":"overhead.protocol",)"
+       R"("trial":3,"trials":36,"subject":"S01","condition":"EXO-Fixed","task":"D"})"},
+      {aborted,
+       R"({"type":"event","v":1,"t":2.5,"event":"protocol","state":"abort","label":"p.protocol:7: \"Z\" is not a task",)"
+       R"("trial":0,"trials":0,"subject":"","condition":"","task":""})"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.expected);
@@ -305,6 +356,28 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
     encode_event(c.event, &line);
     EXPECT_EQ(line, c.expected + "\n");
     parse_line(line);
+  }
+}
+
+TEST(NdjsonEncoder, AProtocolEventWithEveryTextFullOfControlCharactersStillFitsOneLine) {
+  EventRecord event;
+  event.kind = EventKind::kProtocol;
+  event.value = static_cast<double>(ProtocolState::kAbort);
+  event.label.fill('\x01');  // no NUL: read to the array's end, each byte as \u0001
+  event.trial.subject.fill('\x02');
+  event.trial.condition.fill('\x03');
+  event.trial.task.fill('\x04');
+  event.trial.index = std::numeric_limits<int>::min();
+  event.trial.count = std::numeric_limits<int>::min();
+  for (EventKind kind : {EventKind::kProtocol, EventKind::kTrialStart}) {
+    event.kind = kind;
+    event.trial.load_kg = -2.2250738585072014e-308;
+    event.trial.seconds = -2.2250738585072014e-308;
+    std::string line;
+    encode_event(event, &line);
+    const json parsed = parse_line(line);
+    EXPECT_EQ(parsed["task"].get<std::string>(), std::string(kMaxTrialNameBytes + 1, '\x04'));
+    EXPECT_EQ(parsed["trial"].get<int>(), std::numeric_limits<int>::min());
   }
 }
 
@@ -427,11 +500,22 @@ TEST(SampleFields, NamesMatchTheirBits) {
   const Case cases[] = {{kFieldThetaDeg, "theta_deg"}, {kFieldThetaDotDps, "theta_dot_dps"},
                         {kFieldLevelCmd, "level_cmd"}, {kFieldLevel, "level"},
                         {kFieldSpringMm, "spring_mm"}, {kFieldTauNm, "tau_Nm"},
+                        {kFieldEffortNm, "effort_Nm"}, {kFieldLoadKg, "load_kg"},
                         {0, ""},                       {kFieldLevel | kFieldTauNm, ""}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.bit);
     EXPECT_EQ(sample_field_name(c.bit), c.name);
   }
+}
+
+TEST(SampleFields, BothDevicesDefaultSetsCarryTheSimulatedSubjectsFields) {
+  for (const uint32_t set : {static_cast<uint32_t>(kHpulseSampleFields), static_cast<uint32_t>(kFlexosSampleFields)}) {
+    SCOPED_TRACE(set);
+    EXPECT_EQ(set & kCommonSampleFields, static_cast<uint32_t>(kCommonSampleFields));
+  }
+  EXPECT_EQ(kHpulseSampleFields & kFlexosSampleFields, kCommonSampleFields);
+  EXPECT_EQ(kHpulseSampleFields | kFlexosSampleFields, kEverySampleField);
+  EXPECT_EQ(kFlexosSampleFields & kFieldThetaDeg, 0u);
 }
 
 TEST(SampleFields, ParsesCommaSeparatedListsAndNamesTheFirstUnknown) {
@@ -445,7 +529,8 @@ TEST(SampleFields, ParsesCommaSeparatedListsAndNamesTheFirstUnknown) {
       {"theta_deg", true, kFieldThetaDeg, ""},
       {"tau_Nm,theta_deg", true, kFieldTauNm | kFieldThetaDeg, ""},
       {"level, level_cmd", true, kFieldLevel | kFieldLevelCmd, ""},
-      {"theta_deg,theta_dot_dps,level_cmd,level,spring_mm,tau_Nm", true, kHpulseSampleFields, ""},
+      {"theta_deg,theta_dot_dps,level_cmd,level,spring_mm,tau_Nm,effort_Nm,load_kg", true, kHpulseSampleFields, ""},
+      {"effort_Nm,load_kg", true, kCommonSampleFields, ""},
       {"theta_deg,angle", false, 0, "angle"},
       {"tau_nm", false, 0, "tau_nm"},
       {"level,,tau_Nm", false, 0, ""},

@@ -105,24 +105,40 @@ TEST(TelemetrySchema, ArmFieldsAreTheSelectableSampleFieldsInOrder) {
 TEST(TelemetrySchema, DocumentsEveryFieldTheEncodersWrite) {
   Sample sample;
   sample.arm[0].theta_deg = std::numeric_limits<double>::quiet_NaN();
+  sample.arm[1].effort_Nm = std::numeric_limits<double>::quiet_NaN();
   WindowRecord window;
   std::vector<std::string> lines(1);
   encode_sample(sample, 0, kEverySampleField, &lines.back());
   lines.emplace_back();
   encode_window(window, &lines.back());
-  for (EventKind kind : {EventKind::kEnable, EventKind::kFeedForward, EventKind::kCalibration, EventKind::kMark, EventKind::kMode, EventKind::kLevel,
-                         EventKind::kParam}) {
+  for (EventKind kind : {EventKind::kEnable, EventKind::kFeedForward, EventKind::kCalibration, EventKind::kMark,
+                         EventKind::kMode, EventKind::kLevel, EventKind::kParam, EventKind::kTrialStart,
+                         EventKind::kTrialEnd, EventKind::kProtocol}) {
     EventRecord event;
     event.kind = kind;
     lines.emplace_back();
     encode_event(event, &lines.back());
   }
+  for (ProtocolState state :
+       {ProtocolState::kStart, ProtocolState::kEnd, ProtocolState::kAbort, ProtocolState::kInterrupt}) {
+    EventRecord event;
+    event.kind = EventKind::kProtocol;
+    event.value = static_cast<double>(state);
+    event.trial.load_kg = std::numeric_limits<double>::quiet_NaN();
+    lines.emplace_back();
+    encode_event(event, &lines.back());
+  }
+  EventRecord trial;
+  trial.kind = EventKind::kTrialEnd;
+  trial.trial.seconds = std::numeric_limits<double>::quiet_NaN();
+  lines.emplace_back();
+  encode_event(trial, &lines.back());
   lines.emplace_back();
   encode_drops(1, 2, 3, &lines.back());
   lines.emplace_back();
   encode_end(1, EndReason::kStreamStopped, 2, 3, &lines.back());
   RecordingHeader header;
-  header.fields = kHpulseSampleFields;
+  header.fields = kEverySampleField;
   header.calibration = {{"theta_offset_deg", 1.5}};
   lines.push_back(encode_header(header));
   for (const std::string& line : lines) {

@@ -47,6 +47,7 @@ void register_flexos_sim_params(FlexosSimConfig* config, ParamTable* table, int 
   table->add("subject.transition_s", "s", kLive, &config->transition_s, owner);
   table->add("subject.angle_min_deg", "deg", kFixed, &config->angle_min_deg, owner);
   table->add("subject.angle_max_deg", "deg", kFixed, &config->angle_max_deg, owner);
+  table->add("subject.accel_step_s", "s", kLive, &config->accel_step_s, owner);
 }
 
 Status validate_flexos_sim_config(const FlexosSimConfig& config) {
@@ -54,6 +55,7 @@ Status validate_flexos_sim_config(const FlexosSimConfig& config) {
   if (Status s = validate_sea_plant_config(config.plant, config.loop_rate_Hz); !s) return s;
   if (Status s = validate_imu_sim_config(config.imu); !s) return s;
   if (Status s = must_not_be_negative("subject.transition_s", config.transition_s); !s) return s;
+  if (Status s = must_be_positive("subject.accel_step_s", config.accel_step_s); !s) return s;
   if (!(config.angle_min_deg < config.angle_max_deg))
     return Status::Error("subject.angle_min_deg: must be below subject.angle_max_deg (" +
                          number_text(config.angle_min_deg) + " >= " + number_text(config.angle_max_deg) + ")");
@@ -70,6 +72,9 @@ Result<FlexosSimConfig> flexos_sim_config_from_profile(const Profile& profile) {
     return s;
   if (Status s = profile.read("sea.motor_inertia_kg_m2", "kg·m^2", &config.plant.motor_inertia_kg_m2); !s)
     return s;
+  Result<EffortParams> effort = EffortParams::from_profile(profile);
+  if (!effort.ok()) return effort.status();
+  config.effort = effort.value();
   if (Status s = validate_flexos_sim_config(config); !s) return s.prefixed(profile.source);
   return config;
 }

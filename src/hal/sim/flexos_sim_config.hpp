@@ -9,10 +9,13 @@
 /// `subject.angle_min_deg`, `subject.angle_max_deg`. It also reads `loop.rate_Hz`,
 /// `sea.stiffness_Nm_per_rad` and `sea.motor_inertia_kg_m2`, which the device binds
 /// (a key is bound once per ParamTable): none of the three is live, so the copies
-/// stay right. `subject.mass_kg` and `subject.height_m` are the device's.
+/// stay right. For the subject's effort it needs `arm.*`, `subject.mass_kg` and
+/// `subject.height_m`, which the device binds (live): FlexosSimHal follows the
+/// device's bindings (binding them itself when configured alone; effort_params.hpp).
 #include "src/config/param_table.hpp"
 #include "src/config/profile.hpp"
 #include "src/core/status.hpp"
+#include "src/hal/sim/effort_params.hpp"
 #include "src/hal/sim/imu_sim.hpp"
 #include "src/hal/sim/sea_plant.hpp"
 
@@ -27,6 +30,10 @@ struct FlexosSimConfig {
   double transition_s = 0;           ///< blend time of a new arm or trunk trajectory, s (`subject.transition_s`)
   double angle_min_deg = 0;          ///< lowest shoulder flexion, the rest posture, deg (`subject.angle_min_deg`)
   double angle_max_deg = 0;          ///< highest shoulder flexion, deg (`subject.angle_max_deg`)
+  /// Step h of the forward differences q(t), q(t + h), q(t + 2h) that give the
+  /// subject's shoulder acceleration for the effort, s (`subject.accel_step_s`).
+  double accel_step_s = 0;
+  EffortParams effort;               ///< `arm.*`, `subject.mass_kg`, `subject.height_m` (read)
 
   /// The back IMU's and an arm IMU's constants. Real-time safe.
   ImuSimConfig trunk_imu() const noexcept;
@@ -34,16 +41,16 @@ struct FlexosSimConfig {
 };
 
 /// Registers the simulator's own keys with targets inside *config (live: friction and
-/// `subject.transition_s`; not live: the link inertia, the resolutions, `imu.*` (an
+/// `subject.transition_s`, `subject.accel_step_s`; not live: the link inertia, the resolutions, `imu.*` (an
 /// ImuSim is configured once, sizing its delay line) and the angle limits).
 /// Not real-time.
 void register_flexos_sim_params(FlexosSimConfig* config, ParamTable* table, int owner);
 
 /// validate_sea_plant_config, validate_imu_sim_config, a non-negative transition,
-/// angle_min < angle_max; the message starts with the offending key. Not real-time.
+/// angle_min < angle_max, a positive accel step; the message starts with the offending key. Not real-time.
 Status validate_flexos_sim_config(const FlexosSimConfig& config);
 
-/// Reads (bound keys with refuse_unknown = false, plus the three shared keys) and
+/// Reads (bound keys with refuse_unknown = false, the three shared keys, the effort's) and
 /// validates; messages start with the profile's source. Not real-time.
 Result<FlexosSimConfig> flexos_sim_config_from_profile(const Profile& profile);
 

@@ -6,6 +6,7 @@
 
 #include "src/core/rng.hpp"
 #include "src/devices/device.hpp"
+#include "src/hal/sim/effort_model.hpp"
 
 namespace exo {
 namespace {
@@ -21,11 +22,15 @@ Status FlexosSimHal::configure(const Profile& profile, ParamTable* params) {
   if (!next.ok()) return next.status();
   config_ = std::move(next.value());
   register_flexos_sim_params(&config_, params, kHalOwner);
+  follower_.clear();
+  config_.effort.bind_or_follow(params, &follower_, kHalOwner);
   dt_s_ = 1.0 / config_.loop_rate_Hz;
   tick_ = 0;
   frame_fresh_ = false;
+  worn_ = true;
   frame_ = SensorFrame{};
   push_config();
+  for (ShoulderEffort& effort : effort_) effort.invalidate();
   trunk_.reset(0.0);
   back_imu_.configure(config_.trunk_imu());
   back_imu_.reseed(Rng::derive(seed_, 0));
@@ -74,8 +79,22 @@ FlexosSimHal::Motion FlexosSimHal::trunk_motion(double t_s) const noexcept {
   return differences(trunk_.angle_deg(t_s), trunk_.angle_deg(t_s + dt_s_), trunk_.angle_deg(t_s + 2.0 * dt_s_));
 }
 
+double FlexosSimHal::effort_Nm(size_t i, double t_s, double shoulder_deg) noexcept {
+  const double h_s = config_.accel_step_s;
+  ArmEffortState state;
+  state.shoulder_deg = shoulder_deg;
+  state.elbow_deg = subject_[i].elbow_deg(t_s);
+  state.accel_rad_per_s2 = forward_second_difference_rad_per_s2(
+      state.shoulder_deg, arm_angle_deg(i, t_s + h_s), arm_angle_deg(i, t_s + 2.0 * h_s), h_s);
+  state.load_kg = subject_[i].load_kg(t_s);
+  state.exo_torque_Nm = worn_ ? plant_[i].joint_torque_Nm() : 0.0;
+  return effort_[i].effort_Nm(config_.effort.arm, config_.effort.subject, state);
+}
+
 void FlexosSimHal::read(SensorFrame* frame) noexcept {
   if (!frame_fresh_) {
+    if (follower_.refresh())
+      for (ShoulderEffort& effort : effort_) effort.invalidate();
     const double t_s = time_s();
     frame_.t_s = t_s;
     const Motion trunk = trunk_motion(t_s);
@@ -91,6 +110,8 @@ void FlexosSimHal::read(SensorFrame* frame) noexcept {
       sensors.motor_rad = plant_[i].motor_encoder_rad();
       sensors.deflection_rad = plant_[i].deflection_encoder_rad();
       sensors.valid = true;
+      frame_.effort_Nm[i] = effort_Nm(i, t_s, arm.angle_deg);
+      frame_.load_kg[i] = subject_[i].load_kg(t_s);
     }
     frame_fresh_ = true;
   }
@@ -111,19 +132,23 @@ void FlexosSimHal::write(const ActuatorCommand& command) noexcept {
 
 void FlexosSimHal::apply(const LoopCommand& command) noexcept {
   const double t_s = time_s();
+  if (command.kind == CommandKind::kSimWorn) {
+    worn_ = command.flag;
+    return;
+  }
   if (command.kind == CommandKind::kSimNoise) {
     back_imu_.set_noise(command.flag);
     for (ImuSim& imu : arm_imu_) imu.set_noise(command.flag);
     return;
   }
-  if (command.kind == CommandKind::kSimTrunk) {
-    trunk_.hold(t_s, command.a);
-    return;
-  }
+  apply_trunk_command(command, t_s, &trunk_);
   apply_subject_command(command, t_s, &subject_);
 }
 
-void FlexosSimHal::param_changed(int /*param_index*/) noexcept { push_config(); }
+void FlexosSimHal::param_changed(int /*param_index*/) noexcept {
+  push_config();
+  for (ShoulderEffort& effort : effort_) effort.invalidate();
+}
 
 double FlexosSimHal::true_angle_deg(Arm arm) const noexcept {
   return arm_angle_deg(static_cast<size_t>(index(arm)), time_s());

@@ -13,11 +13,19 @@
 /// on q(t + dt)), with 0 N·m while the command's motor_enabled is false. q is held
 /// within [subject.angle_min_deg, subject.angle_max_deg]. The IMUs read the true
 /// angle and its rate (the same differences) plus their mounting offsets.
+///
+/// Ground truth in each frame (not a sensor): per arm the subject's shoulder effort
+/// (effort_model.hpp) at the true q (the arm's inclination against gravity, what the
+/// arm IMU measures), with q̈ from q(t), q(t + h), q(t + 2h), h =
+/// `subject.accel_step_s`, the elbow and load of the subject's trajectory, and τ_exo =
+/// the SEA's true joint torque τj at the start of the tick; and the load each arm
+/// carries.
 #include <array>
 #include <cstdint>
 
 #include "src/core/arm.hpp"
 #include "src/hal/hal.hpp"
+#include "src/hal/sim/effort_model.hpp"
 #include "src/hal/sim/flexos_sim_config.hpp"
 #include "src/hal/sim/imu_sim.hpp"
 #include "src/hal/sim/sea_plant.hpp"
@@ -49,10 +57,12 @@ class FlexosSimHal final : public Hal {
   void read(SensorFrame* frame) noexcept override;
   /// Real-time safe.
   void write(const ActuatorCommand& command) noexcept override;
-  /// kSimHold, kSimSine, kSimTrace for the arms in the mask (as the H-PULSE
-  /// simulator); kSimTrunk (a = trunk inclination, deg, blended like the arms);
-  /// kSimNoise turns the three IMUs' noise on or off. Other kinds are ignored.
-  /// Real-time safe.
+  /// kSimHold, kSimSine, kSimTrace, kSimLoad for the arms in the mask (as the H-PULSE
+  /// simulator), a kSimTrace whose trace has a trunk_deg column also driving the
+  /// trunk; kSimTrunk (a = trunk inclination, deg, blended like the arms);
+  /// kSimWorn (flag) says whether the subject wears the exoskeleton (the SEA torque
+  /// enters the effort only then); kSimNoise turns the three IMUs' noise on or off.
+  /// Other kinds are ignored. Real-time safe.
   void apply(const LoopCommand& command) noexcept override;
   /// Hands the live constants to the models; no state changes. Real-time safe.
   void param_changed(int param_index) noexcept override;
@@ -78,12 +88,16 @@ class FlexosSimHal final : public Hal {
   Motion differences(double q0, double q1, double q2) const noexcept;
   double arm_angle_deg(size_t i, double t_s) const noexcept;
   void push_config() noexcept;
+  double effort_Nm(size_t i, double t_s, double shoulder_deg) noexcept;
 
   uint64_t seed_;
   FlexosSimConfig config_;
+  std::array<ShoulderEffort, kArmCount> effort_{};
+  ParamFollower follower_;  ///< the device's arm model keys, when it binds them
   double dt_s_ = 0;
   uint64_t tick_ = 0;
   bool frame_fresh_ = false;
+  bool worn_ = true;  ///< false (NO EXO): the exoskeleton's torque does not reach the arm
   SensorFrame frame_;
   std::array<SubjectSim, kArmCount> subject_{};
   SubjectSim trunk_;

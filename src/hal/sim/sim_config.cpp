@@ -26,6 +26,7 @@ void register_sim_params(SimConfig* config, ParamTable* table, int owner) {
   table->add("subject.transition_s", "s", kLive, &config->transition_s, owner);
   table->add("subject.angle_min_deg", "deg", kFixed, &config->angle_min_deg, owner);
   table->add("subject.angle_max_deg", "deg", kFixed, &config->angle_max_deg, owner);
+  table->add("subject.accel_step_s", "s", kLive, &config->accel_step_s, owner);
 }
 
 Status validate_sim_config(const SimConfig& config) {
@@ -40,6 +41,7 @@ Status validate_sim_config(const SimConfig& config) {
            must_not_be_negative("sensor.angle_noise_deg", config.angle_noise_deg),
            must_be_positive("sensor.angle_resolution_deg", config.angle_resolution_deg),
            must_not_be_negative("subject.transition_s", config.transition_s),
+           must_be_positive("subject.accel_step_s", config.accel_step_s),
        })
     if (!status.ok()) return status;
   const double approach_accel = spindle.position_gain_1_per_s * spindle.speed_mm_per_s;
@@ -54,6 +56,9 @@ Status validate_sim_config(const SimConfig& config) {
   if (!(config.angle_min_deg < config.angle_max_deg))
     return Status::Error("subject.angle_min_deg: must be below subject.angle_max_deg (" +
                          number_text(config.angle_min_deg) + " >= " + number_text(config.angle_max_deg) + ")");
+  const SpringConfig& spring = config.spring;
+  if (spring.shape_x_deg.size() < 2 || spring.shape_x_deg.size() != spring.shape_y.size())
+    return Status::Error("tables.spring.shape: needs x and y columns of equal length, at least 2 points");
   return Status::Ok();
 }
 
@@ -64,6 +69,17 @@ Result<SimConfig> sim_config_from_profile(const Profile& profile) {
   if (Status s = table.bind(profile, /*refuse_unknown=*/false); !s) return s;
   if (Status s = profile.read("loop.rate_Hz", "Hz", &config.loop_rate_Hz); !s) return s;
   if (Status s = profile.read("spindle.range_mm", "mm", &config.spindle.range_mm); !s) return s;
+  Result<EffortParams> effort = EffortParams::from_profile(profile);
+  if (!effort.ok()) return effort.status();
+  config.effort = effort.value();
+  SpringConfig& spring = config.spring;
+  spring.range_mm = config.spindle.range_mm;
+  if (Status s = profile.read("spring.peak_torque_min_Nm", "N·m", &spring.peak_torque_min_Nm); !s) return s;
+  if (Status s = profile.read("spring.peak_torque_max_Nm", "N·m", &spring.peak_torque_max_Nm); !s) return s;
+  if (const ProfileTable* shape = profile.find_table("spring.shape"); shape != nullptr) {
+    spring.shape_x_deg = shape->x;
+    spring.shape_y = shape->y;
+  }
   if (Status s = validate_sim_config(config); !s) return s.prefixed(profile.source);
   return config;
 }

@@ -9,11 +9,18 @@
 /// returns the readings at the present tick (computed once per tick, so reading twice
 /// gives the same frame); write() moves every spindle by one period and starts the
 /// next tick. A kSim* command applied before read() is seen by that tick's reading.
+///
+/// Ground truth in each frame (not a sensor): per arm the subject's shoulder effort
+/// (effort_model.hpp) at the true angle, with q̈ from q(t), q(t + h), q(t + 2h),
+/// h = `subject.accel_step_s`, the elbow and load of the subject's trajectory, and
+/// τ_exo = the spring torque at the true angle and the true spindle position (the
+/// device's spring model, src/model/spring_torque.hpp); and the load each arm carries.
 #include <array>
 #include <cstdint>
 
 #include "src/core/arm.hpp"
 #include "src/hal/hal.hpp"
+#include "src/hal/sim/effort_model.hpp"
 #include "src/hal/sim/angle_sensor_sim.hpp"
 #include "src/hal/sim/sim_config.hpp"
 #include "src/hal/sim/spindle_sim.hpp"
@@ -45,10 +52,13 @@ class SimHal final : public Hal {
   /// Real-time safe.
   void write(const ActuatorCommand& command) noexcept override;
   /// kSimHold (a = angle), kSimSine (a = mean, b = amplitude, c = period) and
-  /// kSimTrace (the arm's own column, or the trace's only column for both arms;
-  /// ignored for an arm the trace cannot drive; the trace must outlive its use) for
-  /// the arms in the mask, starting now; kSimNoise turns both sensors' noise on or
-  /// off. Other kinds are ignored. Real-time safe.
+  /// kSimTrace (the arm's own columns, or the trace's only arm's columns for both
+  /// arms; ignored for an arm the trace cannot drive; the trace must outlive its use)
+  /// and kSimLoad (a = kg) for the arms in the mask, starting now; kSimWorn (flag)
+  /// says whether the subject wears the exoskeleton (the spring torque enters the
+  /// effort only then); kSimNoise turns both sensors' noise on or off. Other kinds
+  /// (and a trace's trunk column: this simulator has no trunk) are ignored.
+  /// Real-time safe.
   void apply(const LoopCommand& command) noexcept override;
   /// Hands the (possibly changed) live constants to the models; no state changes.
   /// Real-time safe.
@@ -60,15 +70,21 @@ class SimHal final : public Hal {
   double time_s() const noexcept { return static_cast<double>(tick_) / config_.loop_rate_Hz; }
   /// The true (noise-free) angle of an arm now, deg. Real-time safe.
   double true_angle_deg(Arm arm) const noexcept;
+  /// The true spindle position of an arm now, mm. Real-time safe.
+  double true_spindle_mm(Arm arm) const noexcept { return spindle_[static_cast<size_t>(index(arm))].position_mm(); }
 
  private:
   void push_config() noexcept;
+  double effort_Nm(size_t i, double t_s, double shoulder_deg) noexcept;
 
   uint64_t seed_;
   SimConfig config_;
+  std::array<ShoulderEffort, kArmCount> effort_{};
+  ParamFollower follower_;  ///< the device's arm model and spring keys, when it binds them
   double dt_s_ = 0;
   uint64_t tick_ = 0;
   bool frame_fresh_ = false;
+  bool worn_ = true;  ///< false (NO EXO): the exoskeleton's torque does not reach the arm
   SensorFrame frame_;
   std::array<SubjectSim, kArmCount> subject_{};
   std::array<AngleSensorSim, kArmCount> sensor_{};

@@ -147,8 +147,15 @@ TEST(FlexosSimHal, RegistersItsKeysAsTheBackendsAndRefusesBadValues) {
     ASSERT_GE(found, 0);
     EXPECT_EQ(rig.params.bindings()[static_cast<size_t>(found)].owner, kHalOwner);
   }
-  for (const char* key : {"loop.rate_Hz", "sea.stiffness_Nm_per_rad", "subject.mass_kg"})
+  for (const char* key : {"loop.rate_Hz", "sea.stiffness_Nm_per_rad"})
     EXPECT_LT(rig.params.find(key), 0) << key;
+  // The effort's keys are the device's; configured alone, the simulator binds them.
+  for (const char* key : {"subject.mass_kg", "arm.gravity_m_per_s2", "subject.accel_step_s"}) {
+    SCOPED_TRACE(key);
+    const int found = rig.params.find(key);
+    ASSERT_GE(found, 0);
+    EXPECT_EQ(rig.params.bindings()[static_cast<size_t>(found)].owner, kHalOwner);
+  }
   Profile profile = shipped_flexos_profile();
   ASSERT_TRUE(profile.set("subject.angle_min_deg", 180).ok());
   const Status status = FlexosSimHal::check_profile(profile);

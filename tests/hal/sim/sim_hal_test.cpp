@@ -197,14 +197,22 @@ TEST(SimHal, WriteMovesTheSpindlesOnePeriodPerCall) {
   EXPECT_EQ(frame.arm[0].spindle_mm, frame.arm[1].spindle_mm);
 }
 
-TEST(SimHal, RegistersOnlyItsOwnKeysWithTheHalOwner) {
+TEST(SimHal, AloneRegistersItsOwnKeysAndTheEffortsKeysWithTheHalOwner) {
   auto rig = configured(5);
   const std::map<std::string, bool> expected_live = {
       {"spindle.speed_mm_per_s", true},      {"spindle.accel_mm_per_s2", true},
       {"spindle.position_gain_1_per_s", true}, {"spindle.encoder_resolution_mm", true},
       {"sensor.angle_noise_deg", true},      {"sensor.angle_resolution_deg", true},
       {"subject.transition_s", true},        {"subject.angle_min_deg", false},
-      {"subject.angle_max_deg", false},
+      {"subject.angle_max_deg", false},      {"subject.accel_step_s", true},
+      {"subject.mass_kg", true},             {"subject.height_m", true},
+      {"arm.upper_mass_fraction", true},     {"arm.forearm_mass_fraction", true},
+      {"arm.hand_mass_fraction", true},      {"arm.upper_length_fraction", true},
+      {"arm.forearm_length_fraction", true}, {"arm.hand_length_fraction", true},
+      {"arm.upper_com_fraction", true},      {"arm.forearm_com_fraction", true},
+      {"arm.hand_com_fraction", true},       {"arm.load_mass_fraction", true},
+      {"arm.gravity_m_per_s2", true},        {"spring.peak_torque_min_Nm", true},
+      {"spring.peak_torque_max_Nm", true},
   };
   std::map<std::string, bool> live;
   for (const ParamBinding& binding : rig->params.bindings()) {

@@ -1,0 +1,241 @@
+#include "commands/protocol_runner.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "commands/builtin_commands.hpp"
+#include "commands/context.hpp"
+#include "commands/progress.hpp"
+#include "commands/protocol_commands.hpp"
+#include "commands/protocol_sha256.hpp"
+#include "commands/session.hpp"
+
+namespace exo {
+namespace {
+
+std::string count_of(int count, std::string_view noun) {
+  return std::to_string(count) + " " + std::string(noun) + (count == 1 ? "" : "s");
+}
+
+/// The registry's arity message, for a step checked before it runs.
+std::string arity_error(const CommandSpec& spec, int count) {
+  std::string expected;
+  if (spec.min_args == spec.max_args) expected = count_of(spec.min_args, "argument");
+  else if (spec.max_args == CommandSpec::kUnbounded) expected = "at least " + count_of(spec.min_args, "argument");
+  else if (spec.min_args == 0) expected = "at most " + count_of(spec.max_args, "argument");
+  else expected = std::to_string(spec.min_args) + " to " + count_of(spec.max_args, "argument");
+  return std::string(spec.name) + ": expected " + expected + ", got " + std::to_string(count) +
+         " (usage: " + std::string(spec.usage) + ")";
+}
+
+std::string location(const Protocol& protocol, int line) { return protocol.path + ":" + std::to_string(line); }
+
+/// Copies text into a label, cut at a UTF-8 character boundary.
+void copy_label(std::string_view text, std::array<char, kMaxLabelBytes + 1>* label) {
+  size_t size = std::min(text.size(), static_cast<size_t>(kMaxLabelBytes));
+  if (size < text.size())
+    while (size > 0 && (static_cast<unsigned char>(text[size]) & 0xC0) == 0x80) --size;
+  label->fill('\0');
+  std::memcpy(label->data(), text.data(), size);
+}
+
+void copy_name(std::string_view text, std::array<char, kMaxTrialNameBytes + 1>* name) {
+  const size_t size = std::min(text.size(), static_cast<size_t>(kMaxTrialNameBytes));
+  name->fill('\0');
+  std::memcpy(name->data(), text.data(), size);
+}
+
+Status send_protocol_event(Context& c, ProtocolState state, std::string_view label) {
+  LoopCommand command;
+  command.kind = CommandKind::kProtocol;
+  command.value = static_cast<double>(state);
+  copy_label(label, &command.label);
+  command.trial = c.trial_in_progress;
+  if (command.trial.task[0] == '\0') {
+    copy_name(c.subject_id, &command.trial.subject);
+    copy_name(c.condition, &command.trial.condition);
+  }
+  command.trial.count = c.trial_count;
+  return c.send(command);
+}
+
+const char* signal_name(int signal_number) { return signal_number == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
+/// Restores the context's protocol state when the run ends, however it ends.
+class RunScope {
+ public:
+  RunScope(Context& c, const Protocol& protocol, const std::string& sha256, const ProtocolPlan& plan, bool yes,
+           Progress* progress)
+      : c_(c), yes_before_(c.yes) {
+    c.protocol_path = protocol.path;
+    c.protocol_sha256 = sha256;
+    c.protocol_name = protocol.name;
+    c.protocol_seed = protocol.seed;
+    c.trial_count = plan.trials;
+    c.trial_index = 0;
+    c.trial_in_progress = TrialInfo{};
+    c.yes = c.yes || yes;
+    c.progress = progress;
+    c.protocol_running.store(true);
+  }
+  ~RunScope() {
+    c_.protocol_path.clear();
+    c_.protocol_sha256.clear();
+    c_.protocol_name.clear();
+    c_.protocol_seed = 0;
+    c_.trial_count = 0;
+    c_.trial_index = 0;
+    c_.trial_in_progress = TrialInfo{};
+    c_.yes = yes_before_;
+    c_.progress = nullptr;
+    c_.protocol_running.store(false);
+  }
+  RunScope(const RunScope&) = delete;
+  RunScope& operator=(const RunScope&) = delete;
+
+ private:
+  Context& c_;
+  bool yes_before_;
+};
+
+}  // namespace
+
+Result<ProtocolPlan> plan_protocol(const Protocol& protocol, const Registry& registry, std::string_view device,
+                                   bool check_commands) {
+  if (!protocol.device.empty() && protocol.device != device)
+    return Status::Error(location(protocol, protocol.device_line) + ": device: the protocol is for " +
+                         protocol.device + ", the session runs " + std::string(device));
+  ProtocolPlan plan;
+  for (const ProtocolStep& step : protocol.steps) {
+    const std::string where = location(protocol, step.line);
+    const std::string& name = step.words.front();
+    if (name == "run") return Status::Error(where + ": run: a protocol cannot run another file");
+    if (check_commands) {
+      const CommandSpec* spec = registry.find(name);
+      if (spec == nullptr) return Status::Error(where + ": unknown command '" + name + "' (try 'help')");
+      const int count = static_cast<int>(step.words.size()) - 1;
+      if (count < spec->min_args || (spec->max_args != CommandSpec::kUnbounded && count > spec->max_args))
+        return Status::Error(where + ": " + arity_error(*spec, count));
+    }
+    Result<double> seconds = check_protocol_step(step.words);
+    if (!seconds.ok()) return Status::Error(where + ": " + seconds.status().message());
+    plan.planned_s += seconds.value();
+    if (name == "trial") ++plan.trials;
+  }
+  return plan;
+}
+
+RunOutcome run_protocol(CommandContext& ctx, const RunOptions& options) {
+  Context& c = context_of(ctx);
+  RunOutcome outcome;
+  std::ifstream file(options.path, std::ios::binary);
+  if (!file) {
+    outcome.status = Status::Error(options.path + ": cannot open: " + std::strerror(errno));
+    return outcome;
+  }
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  const std::string text = bytes.str();
+  Result<Protocol> loaded = load_protocol(text, options.path, c.seed());
+  if (!loaded.ok()) {
+    outcome.status = loaded.status();
+    return outcome;
+  }
+  const Protocol& protocol = loaded.value();
+  Result<ProtocolPlan> plan = plan_protocol(protocol, *c.registry, c.device_name(), !options.keep_going);
+  if (!plan.ok()) {
+    outcome.status = plan.status();
+    return outcome;
+  }
+
+  Progress progress(c.err(), isatty(STDERR_FILENO) == 1, plan->planned_s, c.session_s());
+  RunScope scope(c, protocol, sha256_hex(text), plan.value(), options.yes, &progress);
+  int stream_id = 0;
+  if (!options.record_path.empty()) {
+    std::vector<std::string> words = {"start", "--to", "file:" + options.record_path};
+    if (!options.record_rate_Hz.empty()) words.insert(words.end(), {"--rate", options.record_rate_Hz});
+    const std::vector<std::string_view> args(words.begin(), words.end());
+    Result<int> id = start_telemetry_stream(c, args);
+    if (!id.ok()) {
+      outcome.status = id.status().prefixed("run: --record");
+      return outcome;
+    }
+    stream_id = id.value();
+  }
+  // Protocol events belong to protocols; a plain script records only its own commands.
+  const bool events = protocol.has_statements;
+  const std::string name = protocol.name.empty() ? std::filesystem::path(protocol.path).filename().string()
+                                                 : protocol.name;
+  const double one_tick_s = 1.0 / c.rate_Hz();
+  if (events) {
+    const std::string label = name + " seed " + std::to_string(protocol.seed);
+    if (Status s = send_protocol_event(c, ProtocolState::kStart, label); !s) {
+      outcome.status = s.prefixed("run");
+      return outcome;
+    }
+  }
+
+  // The step the run stopped at, and why; empty while it goes on.
+  std::string stopped_at;
+  ProtocolState stop_state = ProtocolState::kAbort;
+  int last_line = 0;
+  for (const ProtocolStep& step : protocol.steps) {
+    last_line = step.line;
+    const std::string& command = step.words.front();
+    if (command == "stand" || command == "rest" || command == "wait" || command == "calibrate")
+      progress.step(c, step.text + "  after trial " + std::to_string(c.trial_index) + "/" +
+                           std::to_string(c.trial_count));
+    const Status status = run_line(*c.registry, ctx, step.text);
+    const int signal_number = c.interrupt_signal.exchange(0);
+    if (signal_number != 0) {
+      outcome.signal = signal_number;
+      stop_state = ProtocolState::kInterrupt;
+      stopped_at = location(protocol, step.line) + ": " + (status.ok() ? step.words.front() + ": done" : status.message()) +
+                   " (" + signal_name(signal_number) + ")";
+      break;
+    }
+    if (!status.ok()) {
+      ++outcome.failed_steps;
+      const std::string message = location(protocol, step.line) + ": " + status.message();
+      if (options.keep_going) {
+        *ctx.err << message << "\n";
+        continue;
+      }
+      stopped_at = message;
+      break;
+    }
+    if (ctx.quit_requested) break;
+  }
+  if (stopped_at.empty()) {
+    if (const int signal_number = c.interrupt_signal.exchange(0); signal_number != 0) {
+      outcome.signal = signal_number;
+      stop_state = ProtocolState::kInterrupt;
+      stopped_at = location(protocol, last_line) + ": at the end (" + signal_name(signal_number) + ")";
+    }
+  }
+  progress.finish();
+  if (outcome.signal != 0) c.interrupted_by = outcome.signal;
+
+  if (stopped_at.empty()) {
+    if (events) (void)send_protocol_event(c, ProtocolState::kEnd, name);
+  } else {
+    // Safe state through the commands themselves; a refusal (already off) is fine.
+    (void)run_line(*c.registry, ctx, "mode off");
+    if (c.device_name() == "flexos") (void)run_line(*c.registry, ctx, "disable");
+    if (events) (void)send_protocol_event(c, stop_state, stopped_at);
+    outcome.status = Status::Error(stopped_at);
+  }
+  // One tick, so that the last event is inside the recording's window (a plain script
+  // without a recording leaves the timeline where its commands put it).
+  if (events || stream_id != 0) (void)c.wait(one_tick_s);
+  if (stream_id != 0) c.writer().stop_stream(stream_id, c.stamp());
+  return outcome;
+}
+
+}  // namespace exo

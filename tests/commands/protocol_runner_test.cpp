@@ -1,0 +1,253 @@
+// `run FILE` with the fake rig: protocol events around the steps, a safe stop at a
+// failing step or an interrupt, nothing run for a bad file, the recording's header.
+#include "commands/protocol_runner.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "commands/builtin_commands.hpp"
+#include "commands/context.hpp"
+#include "commands/protocol_sha256.hpp"
+#include "tests/commands/fake_rig.hpp"
+
+namespace exo {
+namespace {
+
+using nlohmann::json;
+
+LoopOptions fast_options() {
+  LoopOptions options;
+  options.rate_Hz = 1000;
+  options.simulated_clock = true;
+  options.command_capacity = 256;
+  options.ring_capacity = 1 << 14;
+  options.want_fifo = false;
+  options.want_mlock = false;
+  return options;
+}
+
+Profile fake_profile() {
+  Profile profile;
+  profile.device = "fake";
+  profile.source = "<test>";
+  ProfileParam lead;
+  lead.value = 0.05;
+  lead.max = 1;
+  lead.unit = "s";
+  lead.doc = "How far ahead of the loop a script's commands are stamped.";
+  profile.params["loop.command_lead_s"] = lead;
+  return profile;
+}
+
+Status accept_any_profile(const Profile&) { return Status::Ok(); }
+
+struct Captured {
+  std::mutex mutex;
+  std::string bytes;
+  std::vector<json> events() {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::vector<json> parsed;
+    std::istringstream lines(bytes);
+    for (std::string line; std::getline(lines, line);) {
+      json record = json::parse(line);
+      if (record["type"] == "event") parsed.push_back(record);
+    }
+    return parsed;
+  }
+};
+
+class CaptureSink final : public Sink {
+ public:
+  explicit CaptureSink(std::shared_ptr<Captured> captured) : captured_(std::move(captured)) {}
+  Status write(std::string_view bytes) override {
+    std::lock_guard<std::mutex> lock(captured_->mutex);
+    captured_->bytes.append(bytes);
+    return Status::Ok();
+  }
+  Status flush() override { return Status::Ok(); }
+  std::string describe() const override { return "capture"; }
+
+ private:
+  std::shared_ptr<Captured> captured_;
+};
+
+/// A fake rig's loop, writer, context and registry, with an event capture and a
+/// scratch folder for protocol files.
+class ProtocolRun : public ::testing::Test {
+ protected:
+  ProtocolRun()
+      : loop(rig.device, rig.hal, rig.params, fast_options()),
+        writer(loop.ring(), loop.dropped(), 1000),
+        context(loop, writer, rig.params, fake_profile(), &accept_any_profile, 1) {
+    register_builtin_commands(&registry, "fake");
+    context.registry = &registry;
+    ctx.user = &context;
+    ctx.out = &out;
+    ctx.err = &err;
+    std::string pattern = (std::filesystem::temp_directory_path() / "exoctl-protocol-XXXXXX").string();
+    dir = mkdtemp(pattern.data());
+    writer.start();
+    loop.start();
+    StreamConfig config;
+    config.rate_Hz = 100;
+    config.samples = false;
+    config.start_tick = context.stamp();
+    EXPECT_GT(writer.add_stream(std::make_unique<CaptureSink>(captured), config, ""), 0);
+  }
+  ~ProtocolRun() override {
+    context.finish();
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+
+  RunOutcome run(const std::string& path) {
+    RunOptions options;
+    options.path = path;
+    return run_protocol(ctx, options);
+  }
+
+  /// Every event once the session has ended.
+  std::vector<json> events() {
+    context.finish();
+    return captured->events();
+  }
+
+  FakeRig rig;
+  ControlLoop loop;
+  TelemetryWriter writer;
+  Context context;
+  Registry registry;
+  CommandContext ctx;
+  std::ostringstream out, err;
+  std::filesystem::path dir;
+  std::shared_ptr<Captured> captured = std::make_shared<Captured>();
+};
+
+std::vector<std::string> summary(const std::vector<json>& events) {
+  std::vector<std::string> lines;
+  for (const json& e : events) {
+    std::string line = e["event"].get<std::string>();
+    if (e.contains("state")) line += " " + e["state"].get<std::string>();
+    if (e.contains("label")) line += " " + e["label"].get<std::string>();
+    if (e.contains("mode")) line += " " + e["mode"].get<std::string>();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+TEST_F(ProtocolRun, RunsTheExpandedStepsBetweenTheStartAndEndEvents) {
+  const std::string path =
+      write("demo.protocol", "protocol demo\nseed 5\nlist t a b c\nfor x in t\nmark $x\nwait 0.1\nend\n");
+  const RunOutcome outcome = run(path);
+  ASSERT_TRUE(outcome.status.ok()) << outcome.status.message();
+  EXPECT_EQ(outcome.signal, 0);
+  EXPECT_TRUE(context.protocol_path.empty()) << "the run's state is cleared after it";
+  EXPECT_FALSE(context.protocol_running.load());
+  EXPECT_EQ(summary(events()), (std::vector<std::string>{"protocol start demo seed 5", "mark a", "mark b", "mark c",
+                                                         "protocol end demo"}));
+}
+
+TEST_F(ProtocolRun, APlainScriptRunsWithoutProtocolEvents) {
+  ASSERT_TRUE(run(write("plain.exo", "mark a\nwait 0.1; mark b\n")).status.ok());
+  EXPECT_EQ(summary(events()), (std::vector<std::string>{"mark a", "mark b"}));
+}
+
+TEST_F(ProtocolRun, ABadFileRunsNothingAndNamesTheLine) {
+  const std::string path = write("bad.protocol", "protocol demo\nmark a\nrepeat 2\nfrobnicate\nend\n");
+  const RunOutcome outcome = run(path);
+  EXPECT_EQ(outcome.status.message(), path + ":4: unknown command 'frobnicate' (try 'help')");
+  EXPECT_TRUE(events().empty());
+}
+
+TEST_F(ProtocolRun, AFailingStepStopsAtASafeStateAndRecordsWhereItStopped) {
+  const std::string path = write("fail.protocol", "protocol demo\nmode fixed\nwait 0.1\nmark before\nmark ''\nmark never\n");
+  const RunOutcome outcome = run(path);
+  EXPECT_EQ(outcome.status.message(), path + ":5: mark: the label is empty");
+  EXPECT_EQ(outcome.failed_steps, 1);
+  const std::vector<json> recorded = events();
+  const std::vector<std::string> lines = summary(recorded);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(std::vector<std::string>(lines.begin(), lines.begin() + 3),
+            (std::vector<std::string>{"protocol start demo seed 1", "mode fixed", "mark before"}));
+  ASSERT_EQ(recorded.size(), 5u);
+  EXPECT_EQ(recorded[3]["mode"], "off") << "the safe state comes first";
+  EXPECT_EQ(recorded[4]["state"], "abort");
+  const std::string label = recorded[4]["label"];
+  const std::string expected = path + ":5: mark: the label is empty";
+  EXPECT_EQ(label, expected.substr(0, kMaxLabelBytes));
+  EXPECT_EQ(rig.device.arrivals.all().back().kind, CommandKind::kSetMode);
+  EXPECT_EQ(rig.device.arrivals.all().back().mode, Mode::kOff);
+  EXPECT_EQ(context.mode, Mode::kOff);
+}
+
+TEST_F(ProtocolRun, KeepGoingReportsAFailingStepAndRunsTheRest) {
+  RunOptions options;
+  options.path = write("plain.exo", "mark a\nmark ''\nmark b\n");
+  options.keep_going = true;
+  const RunOutcome outcome = run_protocol(ctx, options);
+  EXPECT_TRUE(outcome.status.ok());
+  EXPECT_EQ(outcome.failed_steps, 1);
+  EXPECT_EQ(summary(events()), (std::vector<std::string>{"mark a", "mark b"}));
+}
+
+TEST_F(ProtocolRun, AnInterruptStopsTheWaitAtASafeStateAndRecordsIt) {
+  const std::string path = write("long.protocol", "protocol demo\nmark a\nwait 100\nmark never\n");
+  std::thread interrupter([this] {
+    while (loop.completed() < 2000) loop.wait_completed(loop.completed() + 1);
+    context.interrupt_signal.store(SIGINT);
+  });
+  const RunOutcome outcome = run(path);
+  interrupter.join();
+  EXPECT_EQ(outcome.signal, SIGINT);
+  EXPECT_EQ(context.interrupted_by, SIGINT);
+  EXPECT_EQ(outcome.status.message(), path + ":3: wait: interrupted (SIGINT)");
+  EXPECT_LT(loop.completed(), 100'000u) << "the rest of the wait was dropped";
+  const std::vector<json> recorded = events();
+  ASSERT_EQ(recorded.size(), 4u);
+  EXPECT_EQ(recorded[2]["mode"], "off");
+  EXPECT_EQ(recorded[3]["state"], "interrupt");
+  EXPECT_LT(recorded[3]["t"].get<double>(), 100.0);
+}
+
+TEST_F(ProtocolRun, TheRecordingHeaderNamesTheProtocolFileAndItsSha256) {
+  const std::string text = "protocol demo\nmark a\nwait 0.2\n";
+  RunOptions options;
+  options.path = write("demo.protocol", text);
+  options.record_path = (dir / "rec.ndjson").string();
+  options.record_rate_Hz = "50";
+  ASSERT_TRUE(run_protocol(ctx, options).status.ok());
+  context.finish();
+  std::ifstream file(options.record_path);
+  std::string first;
+  ASSERT_TRUE(std::getline(file, first));
+  const json header = json::parse(first);
+  EXPECT_EQ(header["protocol_path"], options.path);
+  EXPECT_EQ(header["protocol_sha256"], sha256_hex(text));
+  EXPECT_EQ(header["rate_Hz"], 50);
+  std::vector<std::string> kinds;
+  for (std::string line; std::getline(file, line);) {
+    const json record = json::parse(line);
+    if (record["type"] == "event") kinds.push_back(record["event"]);
+    if (record["type"] == "end") kinds.push_back("end");
+  }
+  EXPECT_EQ(kinds, (std::vector<std::string>{"protocol", "mark", "protocol", "end"}))
+      << "the end event is inside the recording";
+}
+
+}  // namespace
+}  // namespace exo

@@ -1,0 +1,249 @@
+// End-to-end: protocol files run by the built exoctl in --fast (`--script FILE
+// --record PATH`): the papers' sessions shortened, reproducible recordings, a bad line
+// and SIGINT stopping the run at a safe state.
+//
+// The tests with trials (ShortenedSession*, SameSeed*) need the simulated subject's
+// task library (start_sim_task); the others run without it.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <map>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands/protocol_parser.hpp"
+#include "commands/protocol_sha256.hpp"
+#include "tests/e2e/exoctl_runner.hpp"
+
+namespace exo::testing {
+namespace {
+
+using nlohmann::json;
+
+/// A shipped protocol with text replaced (fewer subjects, shorter trials).
+std::string shortened(const std::string& name, const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = read_file(std::string(EXO_SOURCE_DIR) + "/scripts/protocols/" + name);
+  EXPECT_FALSE(text.empty()) << name;
+  for (const auto& [from, to] : edits) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at == std::string::npos) continue;
+    for (size_t pos = at; pos != std::string::npos; pos = text.find(from, pos + to.size()))
+      text.replace(pos, from.size(), to);
+  }
+  return text;
+}
+
+const std::vector<std::pair<std::string, std::string>> kSessionOneEdits = {
+    {"list subjects S01 S02 S03 S04 S05 S06 S07 S08 S09 S10", "list subjects S01 S02"},
+    {"--seconds 90", "--seconds 10"},
+    {"stand 10", "stand 2"}};
+const std::vector<std::pair<std::string, std::string>> kSessionTwoEdits = {
+    {"list subjects S01 S02 S03 S04 S05 S06", "list subjects S01 S02"},
+    {"--seconds 120", "--seconds 10"},
+    {"stand 10", "stand 2"},
+    {"rest 60", "rest 2"}};
+
+/// The recording without the header's wall-clock time (the one field that differs
+/// between two runs).
+std::string without_wall_time(const std::string& recording) {
+  return std::regex_replace(recording, std::regex("\"start_wall_time\":\"[^\"]*\""), "\"start_wall_time\":\"\"",
+                            std::regex_constants::format_first_only);
+}
+
+std::vector<json> events_of(const std::vector<json>& records, const std::string& event) {
+  std::vector<json> selected;
+  for (const json& record : records)
+    if (record.value("type", "") == "event" && record.value("event", "") == event) selected.push_back(record);
+  return selected;
+}
+
+/// The expanded trial steps of a protocol text with a seed: (subject, condition, task).
+std::vector<std::vector<std::string>> expected_trials(const std::string& text, const std::string& path, uint64_t seed) {
+  Result<Protocol> protocol = load_protocol(text, path, seed);
+  EXPECT_TRUE(protocol.ok()) << protocol.status().message();
+  std::vector<std::vector<std::string>> trials;
+  std::string subject, condition;
+  if (!protocol.ok()) return trials;
+  for (const ProtocolStep& step : protocol->steps) {
+    if (step.words[0] == "subject") subject = step.words[1];
+    if (step.words[0] == "condition") condition = step.words[1];
+    if (step.words[0] == "trial") trials.push_back({subject, condition, step.words[1]});
+  }
+  return trials;
+}
+
+/// Checks the trial events against the expansion: start and end in pairs, numbered.
+void expect_trials_in_order(const std::vector<json>& records, const std::vector<std::vector<std::string>>& expected) {
+  std::vector<json> trial_events;
+  for (const json& record : records) {
+    const std::string event = record.value("event", "");
+    if (event == "trial_start" || event == "trial_end") trial_events.push_back(record);
+  }
+  ASSERT_EQ(trial_events.size(), 2 * expected.size());
+  const int count = static_cast<int>(expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    SCOPED_TRACE("trial " + std::to_string(i + 1));
+    const json& start = trial_events[2 * i];
+    const json& end = trial_events[2 * i + 1];
+    EXPECT_EQ(start["event"], "trial_start");
+    EXPECT_EQ(end["event"], "trial_end");
+    EXPECT_EQ(start["trial"], static_cast<int>(i) + 1);
+    EXPECT_EQ(start["trials"], count);
+    EXPECT_EQ(start["subject"], expected[i][0]);
+    EXPECT_EQ(start["condition"], expected[i][1]);
+    EXPECT_EQ(start["task"], expected[i][2]);
+    EXPECT_EQ(end["task"], start["task"]);
+    EXPECT_EQ(end["trial"], start["trial"]);
+    EXPECT_NEAR(end["t"].get<double>() - start["t"].get<double>(), start["seconds"].get<double>(), 1e-9);
+  }
+}
+
+TEST(ProtocolE2e, AShortenedSessionOneRunsInFastWithItsTrialsInTheExpandedOrder) {
+  ScratchDir dir;
+  const std::string text = shortened("hpulse-session1.protocol", kSessionOneEdits);
+  write_file(dir / "s1.protocol", text);
+  const RunResult run = run_exoctl(dir, {"--fast", "--seed", "5", "--script", "s1.protocol", "--record", "rec.ndjson"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(run.out.empty()) << "progress never goes to stdout";
+  const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.front()["type"], "header");
+  EXPECT_EQ(records.front()["protocol_path"], "s1.protocol");
+  EXPECT_EQ(records.front()["protocol_sha256"], sha256_hex(text));
+  EXPECT_EQ(records.back()["type"], "end");
+  expect_trials_in_order(records, expected_trials(text, "s1.protocol", 5));
+  const std::vector<json> protocol = events_of(records, "protocol");
+  ASSERT_EQ(protocol.size(), 2u);
+  EXPECT_EQ(protocol[0]["state"], "start");
+  EXPECT_EQ(protocol[0]["label"], "hpulse-session1 seed 5");
+  EXPECT_EQ(protocol[1]["state"], "end");
+  EXPECT_FALSE(of_type(records, "sample").empty());
+  // One summary line per trial on stderr (not a terminal).
+  EXPECT_NE(run.err.find("trial 1/24 subject S01 condition - task "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("trial 24/24 subject S02"), std::string::npos) << run.err;
+}
+
+TEST(ProtocolE2e, TheSameSeedGivesByteIdenticalRecordingsAndAnotherSeedAnotherOrder) {
+  ScratchDir dir;
+  write_file(dir / "s1.protocol", shortened("hpulse-session1.protocol", kSessionOneEdits));
+  std::vector<std::string> recordings;
+  for (const char* seed : {"5", "5", "6"}) {
+    const RunResult run = run_exoctl(dir, {"--fast", "--seed", seed, "--script", "s1.protocol", "--record", "rec.ndjson"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    recordings.push_back(without_wall_time(read_file(dir / "rec.ndjson")));
+  }
+  ASSERT_FALSE(recordings[0].empty());
+  EXPECT_TRUE(recordings[0] == recordings[1]) << "same seed, same bytes";
+  EXPECT_FALSE(recordings[0] == recordings[2]);
+}
+
+TEST(ProtocolE2e, AShortenedSessionTwoRunsEveryConditionWithOneTaskOrderPerSubject) {
+  ScratchDir dir;
+  const std::string text = shortened("hpulse-session2.protocol", kSessionTwoEdits);
+  write_file(dir / "s2.protocol", text);
+  const RunResult run = run_exoctl(dir, {"--fast", "--seed", "3", "--script", "s2.protocol", "--record", "rec.ndjson"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
+  const std::vector<std::vector<std::string>> expected = expected_trials(text, "s2.protocol", 3);
+  ASSERT_EQ(expected.size(), 18u);
+  expect_trials_in_order(records, expected);
+  // The EXO-Fixed condition commands level 4, the adaptive one the algorithm.
+  bool fixed_level_4 = false, adaptive = false;
+  for (const json& record : records) {
+    if (record.value("event", "") == "level" && record["level"] == 4) fixed_level_4 = true;
+    if (record.value("event", "") == "mode" && record["mode"] == "adaptive") adaptive = true;
+  }
+  EXPECT_TRUE(fixed_level_4);
+  EXPECT_TRUE(adaptive);
+}
+
+TEST(ProtocolE2e, ABadLineMidRunStopsAtASafeStateAndRecordsWhereItStopped) {
+  ScratchDir dir;
+  write_file(dir / "p.protocol",
+             "protocol demo\nsim hold 90\nmode fixed\nlevel 3\nwait 2\nmark before\nlevel 9\nmark never\n");
+  const RunResult run = run_exoctl(dir, {"--fast", "--script", "p.protocol", "--record", "rec.ndjson"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("p.protocol:7: level: 9 is outside 0..6"), std::string::npos) << run.err;
+  const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back()["type"], "end");
+  EXPECT_GE(of_type(records, "sample").size(), 200u) << "what was recorded before is kept";
+  ASSERT_EQ(events_of(records, "mark").size(), 1u);
+  EXPECT_EQ(events_of(records, "mark")[0]["label"], "before");
+  const std::vector<json> modes = events_of(records, "mode");
+  ASSERT_FALSE(modes.empty());
+  EXPECT_EQ(modes.back()["mode"], "off");
+  const std::vector<json> protocol = events_of(records, "protocol");
+  ASSERT_EQ(protocol.size(), 2u);
+  EXPECT_EQ(protocol[1]["state"], "abort");
+  EXPECT_EQ(protocol[1]["label"], "p.protocol:7: level: 9 is outside 0..6");
+  EXPECT_GE(protocol[1]["t"].get<double>(), modes.back()["t"].get<double>());
+}
+
+TEST(ProtocolE2e, ABadFileRunsNothingAndNamesItsLine) {
+  ScratchDir dir;
+  write_file(dir / "p.protocol", "protocol demo\nlist t A B\nfor x in t\n  mark $x\n  levle 2\nend\n");
+  const RunResult run = run_exoctl(dir, {"--fast", "--script", "p.protocol", "--record", "rec.ndjson"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("p.protocol:5: unknown command 'levle' (try 'help')"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "rec.ndjson")) << "nothing ran";
+}
+
+TEST(ProtocolE2e, AProtocolForTheOtherDeviceIsRefused) {
+  ScratchDir dir;
+  const RunResult run = run_exoctl(
+      dir, {"--fast", "--script", std::string(EXO_SOURCE_DIR) + "/scripts/protocols/flexos.protocol"});
+  EXPECT_EQ(run.exit_code, 1);
+  // The line of the `device` statement, wherever the file's comment header ends.
+  const std::string text = read_file(std::string(EXO_SOURCE_DIR) + "/scripts/protocols/flexos.protocol");
+  const size_t at = text.find("\ndevice flexos");
+  ASSERT_NE(at, std::string::npos);
+  const auto line = 2 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  EXPECT_NE(run.err.find("flexos.protocol:" + std::to_string(line) +
+                         ": device: the protocol is for flexos, the session runs hpulse"),
+            std::string::npos)
+      << run.err;
+}
+
+TEST(ProtocolE2e, RunInsideASessionGoesOnAfterwards) {
+  ScratchDir dir;
+  write_file(dir / "p.protocol", "protocol demo\nmark inside\nwait 0.5\n");
+  const RunResult run =
+      run_exoctl(dir, {"--fast"}, "telemetry start --no-samples\nrun p.protocol\nmark after\nwait 0.1\n");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::vector<std::string> seen;
+  for (const json& record : parse_ndjson(run.out))
+    if (record.value("type", "") == "event") seen.push_back(record.value("label", ""));
+  EXPECT_EQ(seen, (std::vector<std::string>{"demo seed 1", "inside", "demo", "after"}));
+}
+
+TEST(ProtocolE2e, SigintDuringAProtocolStopsItAtASafeStateAndExits130) {
+  ScratchDir dir;
+  write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nmode fixed\nmark a\nwait 60\nmark never\n");
+  const pid_t pid = spawn_exoctl(dir, {"--no-rt", "--script", "p.protocol", "--record", "rec.ndjson"});
+  ASSERT_GT(pid, 0);
+  // Interrupt once the run has started (its first mark is in the recording); a guard
+  // of 20 s against a run that never gets there.
+  const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (read_file(dir / "rec.ndjson").find("\"mark\"") == std::string::npos &&
+         std::chrono::steady_clock::now() < guard)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exoctl(pid), 130);
+  const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back()["type"], "end");
+  const std::vector<json> protocol = events_of(records, "protocol");
+  ASSERT_EQ(protocol.size(), 2u);
+  EXPECT_EQ(protocol[1]["state"], "interrupt");
+  EXPECT_EQ(protocol[1]["label"], "p.protocol:5: wait: interrupted (SIGINT)");
+  EXPECT_EQ(events_of(records, "mode").back()["mode"], "off");
+  EXPECT_TRUE(events_of(records, "mark").size() == 1u);
+}
+
+}  // namespace
+}  // namespace exo::testing
