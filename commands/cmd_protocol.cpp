@@ -131,12 +131,9 @@ Result<double> check_protocol_step(const Words& words) {
 
 namespace {
 
-/// FNV-1a of a subject id: the stream of its anthropometry draw.
-uint64_t id_hash(std::string_view id) {
-  uint64_t hash = 0xcbf29ce484222325ull;
-  for (char ch : id) hash = (hash ^ static_cast<unsigned char>(ch)) * 0x100000001b3ull;
-  return hash;
-}
+/// The stream of a subject's build within its seed (the task library draws the
+/// subject's kinematics from the seed itself and each trial from streams 1, 2, ...).
+constexpr uint64_t kBuildStream = 0;
 
 double draw_around(Rng& rng, double mean, double sd) {
   double z = rng.gaussian();
@@ -150,7 +147,7 @@ SubjectBuild draw_subject_build(const Profile& p, uint64_t seed, std::string_vie
   SubjectBuild build;
   const bool settable = p.find("subject.height_m") && p.find("subject.mass_kg");
   if (!settable || !p.find("subject.height_mean_m") || !p.find("subject.height_sd_m")) return build;
-  Rng rng(Rng::derive(seed, id_hash(id)));
+  Rng rng(Rng::derive(Rng::derive(seed, id), kBuildStream));
   build.height_m = draw_around(rng, p.value("subject.height_mean_m"), p.value("subject.height_sd_m"));
   if (p.find("subject.bmi_mean_kg_m2") && p.find("subject.bmi_sd_kg_m2")) {
     const double bmi = draw_around(rng, p.value("subject.bmi_mean_kg_m2"), p.value("subject.bmi_sd_kg_m2"));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 
 namespace exo {
@@ -59,10 +60,16 @@ void Context::finish() {
     stop.apply_tick = stamp();
     // A full queue drains only while the loop runs: in --fast, let it run past the stamp.
     while (!loop_.enqueue(stop)) {
-      loop_.set_horizon(std::max(stop.apply_tick, loop_.completed()) + 1);
-      loop_.wait_completed(loop_.completed() + 1);
+      // One reading of the loop's progress for both: read twice, the loop could reach
+      // the horizon in between and the wait would be for a tick that never comes.
+      const uint64_t completed = loop_.completed();
+      loop_.set_horizon(std::max(stop.apply_tick, completed) + 1);
+      loop_.wait_completed(completed + 1);
     }
-    loop_.set_horizon(std::max(stop.apply_tick, loop_.completed()) + 1);
+    // The stop ends the loop at the first tick at or after its stamp, so no horizon is
+    // needed any more (one computed from completed() could fall short when the loop is
+    // between applying a tick's commands and completing that tick).
+    loop_.set_horizon(UINT64_MAX);
   }
   loop_.join();
   writer_.stop();

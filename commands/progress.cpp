@@ -36,7 +36,8 @@ std::string clock_text(double seconds) {
 
 std::string trial_summary_line(const TrialSummary& s) {
   const TrialInfo& t = s.trial;
-  std::string line = "trial " + std::to_string(t.index) + "/" + std::to_string(t.count);
+  // Outside a protocol run a trial has no position: "trial subject ...".
+  std::string line = t.count > 0 ? "trial " + std::to_string(t.index) + "/" + std::to_string(t.count) : "trial";
   line += " subject " + std::string(t.subject.data()[0] ? t.subject.data() : "-");
   line += " condition " + std::string(t.condition.data()[0] ? t.condition.data() : "-");
   line += " task " + std::string(t.task.data()) + " " + number_text(t.seconds) + " s";

@@ -10,21 +10,7 @@
 #include "src/model/arm_model_profile.hpp"
 
 namespace exo {
-namespace {
-
-/// FNV-1a, 64 bit: the subject id's share of the seeds (stable across platforms).
-uint64_t fnv1a(std::string_view text) {
-  uint64_t hash = 0xcbf29ce484222325ull;
-  for (unsigned char byte : text) {
-    hash ^= byte;
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
-
-}  // namespace
-
-uint64_t sim_subject_seed(const Context& c) { return Rng::derive(c.seed(), fnv1a(c.subject_id)); }
+uint64_t sim_subject_seed(const Context& c) { return Rng::derive(c.seed(), std::string_view(c.subject_id)); }
 
 Status start_sim_task(Context& c, const SimTaskRequest& request) {
   const std::string what = "sim task " + std::string(request.name);

@@ -10,6 +10,7 @@
 
 #include "scripts/bench/measurements.hpp"
 #include "scripts/bench/notes.hpp"
+#include "scripts/bench/protocol_bench.hpp"
 #include "src/devices/hpulse/hpulse_config.hpp"
 
 namespace {
@@ -115,6 +116,8 @@ int main(int argc, char** argv) {
   plan.algo = config->algo;
   plan.quick = args.quick;
   plan.runs = results.runs;
+  plan.exoctl = exoctl_beside_self();
+  plan.protocol = "scripts/protocols/hpulse-session1.protocol";
   measure(plan, &results, [&](const std::string& stage) {
     if (!args.json) std::cerr << "exoctl_bench: " << stage << "\n";
   });

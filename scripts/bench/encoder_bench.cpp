@@ -12,7 +12,8 @@
 namespace exo::bench {
 namespace {
 
-constexpr const char* kArmFields[] = {"theta_deg", "theta_dot_dps", "level_cmd", "level", "spring_mm", "tau_Nm"};
+constexpr const char* kArmFields[] = {"theta_deg", "theta_dot_dps", "level_cmd", "level",
+                                      "spring_mm", "tau_Nm", "effort_Nm", "load_kg"};
 constexpr int kTopLevelValues = 5;  // type, v, t, seq, mode
 
 nlohmann::json sample_json(const Sample& sample, uint64_t seq) {
@@ -31,6 +32,8 @@ nlohmann::json sample_json(const Sample& sample, uint64_t seq) {
     side["level"] = a.level;
     side["spring_mm"] = a.spring_mm;
     side["tau_Nm"] = a.tau_Nm;
+    side["effort_Nm"] = a.effort_Nm;
+    side["load_kg"] = a.load_kg;
     j[std::string(arm_name(arm))] = std::move(side);
   }
   return j;
@@ -59,7 +62,8 @@ std::string compare(const std::string& what, const std::string& line, const Samp
     if (side == j.end() || !side->is_object() || side->size() != std::size(kArmFields))
       return what + ": " + std::string(arm_name(arm)) + " differs";
     const double expected[] = {a.theta_deg, a.theta_dot_dps, static_cast<double>(a.level_cmd),
-                               static_cast<double>(a.level), a.spring_mm, a.tau_Nm};
+                               static_cast<double>(a.level), a.spring_mm, a.tau_Nm, a.effort_Nm, a.load_kg};
+    static_assert(sizeof(expected) / sizeof(expected[0]) == std::size(kArmFields));
     for (size_t f = 0; f < std::size(kArmFields); ++f) {
       double value = 0;
       if (!number(*side, kArmFields[f], &value) || value != expected[f])
@@ -86,6 +90,8 @@ std::vector<Sample> make_samples(size_t count, uint64_t seed) {
       a.level = static_cast<int>(rng.next() % 8) - 1;
       a.spring_mm = rng.uniform(0, 12);
       a.tau_Nm = rng.uniform(0, 6) * std::sin(rng.uniform(0, 3));
+      a.effort_Nm = rng.uniform(-4, 14);  // extensor to flexor, as the simulated subject gives
+      a.load_kg = static_cast<double>(rng.next() % 3) * 2.5;  // 0, 2.5 or 5 kg
     }
   }
   return samples;

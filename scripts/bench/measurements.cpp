@@ -9,6 +9,7 @@
 
 #include "scripts/bench/encoder_bench.hpp"
 #include "scripts/bench/loop_bench.hpp"
+#include "scripts/bench/protocol_bench.hpp"
 #include "scripts/bench/replay_bench.hpp"
 #include "scripts/bench/step_bench.hpp"
 
@@ -194,6 +195,26 @@ class Run {
     }
   }
 
+  /// Figure 5: the protocol, once (it takes seconds, not milliseconds).
+  void protocol_run() {
+    const char* names[] = {"protocol_session1_s", "protocol_session1_cpu_s", "protocol_session1_speedup"};
+    const auto skip = [&](const std::string& why) {
+      for (const char* name : names) q_[name].error = why;
+    };
+    if (plan_.quick) return skip("not run with --quick (a whole protocol takes about 10 s)");
+    if (plan_.exoctl.empty()) return skip("no exoctl beside exoctl_bench");
+    const ProtocolRun run = time_protocol_run(
+        plan_.exoctl, {"--fast", "--seed", std::to_string(scenario_.seed), "--script", plan_.protocol},
+        temp_path("_protocol.ndjson"));
+    if (!run.error.empty()) return skip(run.error);
+    add(names[0], "s", run.wall_s);
+    add(names[1], "s", run.cpu_s);
+    add(names[2], "1", run.simulated_s / run.wall_s);
+    sizes_["protocol_records"] = run.records;
+    sizes_["protocol_bytes"] = run.file_bytes;
+    sizes_["protocol_simulated_s"] = static_cast<uint64_t>(std::llround(run.simulated_s));
+  }
+
   /// Marks the figures that could not be measured, with why.
   void finish() {
     const auto abort = [&](std::initializer_list<const char*> names, const std::string& error) {
@@ -288,6 +309,8 @@ void measure(const Plan& plan, Results* results, const std::function<void(const 
     progress("repetition " + std::to_string(r + 1) + " of " + std::to_string(plan.runs));
     run.repetition();
   }
+  progress("protocol run");
+  run.protocol_run();
   run.finish();
 }
 

@@ -3,7 +3,8 @@
 /// The run: inputs built once, work sizes calibrated once, then the interleaved
 /// repetitions, each taking every measurement once in a fixed order (kernel, device
 /// step, fill, loop off, empty loop, loop with telemetry, update, sim, encoder,
-/// nlohmann, nlohmann dump-only, file sink, replay, replay from CSV).
+/// nlohmann, nlohmann dump-only, file sink, replay, replay from CSV); then, without
+/// --quick, one whole protocol run of the program (figure 5).
 #include <functional>
 #include <string>
 
@@ -20,6 +21,9 @@ struct Plan {
   Scenario scenario;
   bool quick = false;                ///< shorter measurements
   int runs = 0;                      ///< repetitions
+  /// Figure 5: the exoctl program and the protocol it runs ("" exoctl: not measured).
+  std::string exoctl;
+  std::string protocol;
 };
 
 /// Fills results->sizes and results->q; `progress` gets a line per stage.

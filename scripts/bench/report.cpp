@@ -24,6 +24,7 @@ const std::vector<std::pair<std::string, Goal>>& goals() {
       {"encoder_vs_nlohmann", {">= 3", 3, true}},
       {"replay_hour_s", {"well under 1 s", 1, false}},
       {"replay_hour_csv_s", {"well under 1 s", 1, false}},
+      {"protocol_session1_s", {"< 60 s", 60, false}},
   };
   return table;
 }
@@ -108,6 +109,9 @@ void print_table(const Results& results, std::ostream& out) {
        goal_text("replay_hour_s"), met_text(results, "replay_hour_s")},
       {"4 replay 1 h from CSV: run_replay end to end", "-", spread_text(q("replay_hour_csv_s"), 1, "s"), "-",
        goal_text("replay_hour_csv_s"), met_text(results, "replay_hour_csv_s")},
+      {"5 H-PULSE Session #1 protocol, --fast, recorded at 100 Hz", "simulated time",
+       spread_text(q("protocol_session1_s"), 1, "s"), spread_text(q("protocol_session1_speedup"), 1, "x real time"),
+       goal_text("protocol_session1_s"), met_text(results, "protocol_session1_s")},
   };
 
   out << "exoctl_bench " << results.date << "\n"
@@ -120,7 +124,7 @@ void print_table(const Results& results, std::ostream& out) {
       << "runs:     " << results.runs << " interleaved repetition" << (results.runs == 1 ? "" : "s") << (results.quick ? " (--quick)" : "")
       << "; each takes every measurement once, in this order: kernel, device step, fill, loop off,\n"
       << "          empty loop, loop with telemetry, update, sim, encoder, nlohmann, nlohmann dump-only, file sink, replay,\n"
-      << "          replay from CSV\n"
+      << "          replay from CSV; then (without --quick) one run of the H-PULSE Session #1 protocol\n"
       << "work:     " << work_text(results) << " per measurement\n\n";
 
   std::vector<size_t> widths(rows.front().size(), 0);
@@ -169,6 +173,7 @@ void print_json(const Results& results, std::ostream& out) {
   j["encoder_vs_nlohmann"] = value("encoder_vs_nlohmann");
   j["replay_hour_s"] = value("replay_hour_s");
   j["replay_hour_csv_s"] = value("replay_hour_csv_s");
+  j["protocol_session1_s"] = value("protocol_session1_s");
   json goal_objects = json::object();
   for (const auto& [name, goal] : goals()) {
     const Quantity* quantity = find(results, name);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string_view>
 
 namespace exo {
 
@@ -59,6 +60,13 @@ class Rng {
   static uint64_t derive(uint64_t seed, uint64_t stream) noexcept {
     uint64_t x = seed ^ (0x9E3779B97F4A7C15ull * (stream + 1));
     return splitmix64(&x);
+  }
+  /// A seed for the sub-stream a name selects (e.g. a subject id), through its 64-bit
+  /// FNV-1a hash: the same on every platform.
+  static uint64_t derive(uint64_t seed, std::string_view name) noexcept {
+    uint64_t hash = 0xcbf29ce484222325ull;
+    for (unsigned char byte : name) hash = (hash ^ byte) * 0x100000001b3ull;
+    return derive(seed, hash);
   }
 
  private:

@@ -336,7 +336,9 @@ TEST(ProtocolSha256, MatchesTheStandardTestVectors) {
     SCOPED_TRACE(c.input.substr(0, 20) + " (" + std::to_string(c.input.size()) + " bytes)");
     const std::string digest = sha256_hex(c.input);
     EXPECT_EQ(digest.size(), 64u);
-    if (c.digest != nullptr) EXPECT_EQ(digest, c.digest);
+    if (c.digest != nullptr) {
+      EXPECT_EQ(digest, c.digest);
+    }
   }
   // Lengths around the padding boundary give different digests.
   std::set<std::string> digests;

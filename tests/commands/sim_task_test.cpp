@@ -1,4 +1,5 @@
-// `sim task` and `sim load`: what they queue, and the input they refuse (state unchanged).
+// `sim task`, `sim load` and `sim worn`: what they queue, and the input they refuse (state
+// unchanged).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -60,6 +61,16 @@ struct Console {
   ~Console() { context.finish(); }
 
   Status run(const std::vector<std::string>& words) { return registry.dispatch(ctx, words); }
+
+  /// The event records the loop pushed so far (nothing else drains the ring: the
+  /// writer is not started).
+  std::vector<EventRecord> events() {
+    std::vector<EventRecord> found;
+    Record record;
+    while (loop.ring().try_pop(&record))
+      if (record.kind == RecordKind::kEvent) found.push_back(record.event);
+    return found;
+  }
 
   /// The simulator commands that reached the fake hal (after the loop ran past them).
   std::vector<Arrival> hal_commands() {
@@ -147,6 +158,47 @@ TEST(SimTask, LoadCommandQueuesTheKilogramsPerArm) {
   EXPECT_EQ(commands[0].value, 1.5);
   EXPECT_TRUE(commands[0].arms.left);
   EXPECT_FALSE(commands[0].arms.right);
+}
+
+TEST(SimWorn, OffQueuesAWornCommandWithTheFlagClearedAndOnWithItSet) {
+  Console console;
+  ASSERT_TRUE(console.run({"sim", "worn", "off"}).ok());
+  ASSERT_TRUE(console.context.wait(0.01).ok());
+  ASSERT_TRUE(console.run({"sim", "worn", "on"}).ok());
+  const std::vector<Arrival> commands = console.hal_commands();
+  ASSERT_EQ(commands.size(), 2u);
+  EXPECT_EQ(commands[0].kind, CommandKind::kSimWorn);
+  EXPECT_EQ(commands[0].tick, 50u) << "at the session time, not waiting";
+  EXPECT_EQ(commands[1].kind, CommandKind::kSimWorn);
+  EXPECT_EQ(commands[1].tick, 60u);
+  // The fake hal does not keep the flag: the loop's worn events carry it.
+  const std::vector<EventRecord> events = console.events();
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, EventKind::kWorn);
+  EXPECT_EQ(events[0].value, 0.0);
+  EXPECT_EQ(events[1].kind, EventKind::kWorn);
+  EXPECT_EQ(events[1].value, 1.0);
+}
+
+TEST(SimWorn, RefusesAnythingButOnOrOffAndQueuesNothing) {
+  Console console;
+  const struct {
+    std::vector<std::string> words;
+    const char* message;
+  } cases[] = {
+      {{"sim", "worn", "maybe"}, "sim worn: expected on or off, got 'maybe'"},
+      {{"sim", "worn", "OFF"}, "sim worn: expected on or off, got 'OFF'"},
+      {{"sim", "worn"}, "sim: expected 2 to 6 arguments, got 1"},  // refused before the verb
+      {{"sim", "worn", "off", "left"}, "sim worn: expected on or off"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.message);
+    const Status status = console.run(c.words);
+    ASSERT_FALSE(status.ok());
+    EXPECT_EQ(status.message().rfind(c.message, 0), 0u) << status.message();
+  }
+  EXPECT_TRUE(console.hal_commands().empty());
+  EXPECT_TRUE(console.events().empty());
 }
 
 TEST(SimTask, TheSubjectsSeedDependsOnTheSessionSeedAndTheSubject) {

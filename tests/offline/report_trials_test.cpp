@@ -276,6 +276,42 @@ TEST(ReportTrials, FlexosSessionGivesTrackingDelayAndAssistance) {
       << table.out;
 }
 
+/// `{"type":"event",...,"event":"worn","state":"on"|"off"}` and '\n'.
+std::string worn_event(double t_s, bool on) {
+  return R"({"type":"event","v":1,"t":)" + test::num(t_s) + R"(,"event":"worn","state":")" + (on ? "on" : "off") +
+         "\"}\n";
+}
+
+TEST(ReportTrials, AWornOffEventMakesTheSpringTorqueCountAsZeroUntilWornOn) {
+  // The H-PULSE keeps reporting its spring torque (2 N·m) while the subject does not
+  // wear it: the effort is then the whole gravity torque (4 N·m).
+  std::string text;
+  double t = 0;
+  text += worn_event(t, false);
+  FixtureTrial without{1, 2, "S01", "NO EXO", "D", 0};
+  text += trial_event("trial_start", without, t);
+  text += trial_samples(&t, 4, 2, {4, 4, 4, 4});
+  text += trial_event("trial_end", without, t);
+  text += worn_event(t, true);
+  FixtureTrial with{2, 2, "S01", "EXO-Fixed", "D", 0};
+  text += trial_event("trial_start", with, t);
+  text += trial_samples(&t, 4, 2, {2, 2, 2, 2});
+  text += trial_event("trial_end", with, t);
+  const Output run = report("worn.ndjson", text, true);
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  const nlohmann::json doc = nlohmann::json::parse(run.out);
+  ASSERT_EQ(doc["assistance"].size(), 4u);
+  int not_worn_rows = 0;
+  for (const nlohmann::json& row : doc["assistance"]) {
+    SCOPED_TRACE(row.dump());
+    ASSERT_TRUE(row["assist_pct"].is_number());
+    const bool not_worn = row["condition"] == "NO EXO";
+    EXPECT_DOUBLE_EQ(row["assist_pct"].get<double>(), not_worn ? 0.0 : 50.0);
+    if (not_worn) ++not_worn_rows;
+  }
+  EXPECT_EQ(not_worn_rows, 2);  // one per arm
+}
+
 TEST(ReportTrials, AbortedTrialIsLeftOutWithANote) {
   std::string text = session1();
   FixtureTrial cut{7, 7, "S03", "EXO-Min", "E", 0};

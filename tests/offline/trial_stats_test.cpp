@@ -69,6 +69,41 @@ TEST(TrialCollector, AssistanceIsTheExoskeletonsShareOfTheRequiredTorque) {
   EXPECT_FALSE(c.results()[1].assist_pct.has_value());  // required 0.02 N·m < 0.1
 }
 
+TEST(TrialCollector, WhileNotWornTheExoskeletonsTorqueCountsAsZeroInTheAssistanceShare) {
+  TrialCollector c;
+  c.worn(false);  // `sim worn off`: the device still reports its spring torque
+  ASSERT_TRUE(c.start(label(1, "NO EXO", "F")).ok());
+  for (int i = 0; i < 4; ++i) c.sample(Arm::kLeft, hpulse(4, 2, 6), 0);
+  ASSERT_TRUE(c.end(label(1, "NO EXO", "F")).ok());
+  c.worn(true);
+  ASSERT_TRUE(c.start(label(2, "EXO-Fixed", "F")).ok());
+  for (double e : {2.0, 2.0, 2.0, -2.0}) c.sample(Arm::kLeft, hpulse(4, 2, e), 0);
+  ASSERT_TRUE(c.end(label(2, "EXO-Fixed", "F")).ok());
+  ASSERT_TRUE(c.start(label(3, "EXO-Fixed", "F")).ok());
+  for (int i = 0; i < 2; ++i) c.sample(Arm::kLeft, hpulse(4, 2, 2), 0);  // worn: 2 of 4 N·m
+  c.worn(false);
+  for (int i = 0; i < 2; ++i) c.sample(Arm::kLeft, hpulse(4, 2, 4), 0);  // taken off: 0 of 4 N·m
+  ASSERT_TRUE(c.end(label(3, "EXO-Fixed", "F")).ok());
+  ASSERT_EQ(c.results().size(), 6u);
+  const struct {
+    const char* name;
+    size_t row;
+    double assist_pct;
+  } cases[] = {
+      {"not worn", 0, 0.0},
+      {"worn again", 2, 100.0 * 8 / 12},
+      {"taken off halfway", 4, 100.0 * 4 / 16},
+  };
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.name);
+    const TrialArmStats& left = c.results()[k.row];
+    ASSERT_EQ(left.arm, Arm::kLeft);
+    ASSERT_TRUE(left.assist_pct.has_value());
+    EXPECT_DOUBLE_EQ(*left.assist_pct, k.assist_pct);
+  }
+  EXPECT_DOUBLE_EQ(*c.results()[0].flexor_rms_Nm, 6.0);  // the effort itself is what was recorded
+}
+
 TEST(TrialCollector, FlexosTrialGetsTheTrackingDelayOfItsJointTorque) {
   TrialCollector c;
   ASSERT_TRUE(c.start(label(1, "EXO", "dynamic")).ok());

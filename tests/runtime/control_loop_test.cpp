@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -397,6 +398,40 @@ TEST(ControlLoop, SimLoadGoesToTheHalAndLeavesNoEvent) {
   EXPECT_EQ(arrivals[0].tick, 4u);
   EXPECT_EQ(arrivals[0].value, 3.0);
   EXPECT_FALSE(arrivals[0].arms.left);
+}
+
+TEST(ControlLoop, SimWornGoesToTheHalAndLeavesAWornEventWithItsValueAtItsTick) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  LoopCommand off = command_at(3, CommandKind::kSimWorn);
+  off.flag = false;
+  LoopCommand on = command_at(6, CommandKind::kSimWorn);
+  on.flag = true;
+  for (const LoopCommand& command : {off, on}) ASSERT_TRUE(loop.enqueue(command));
+  loop.start();
+  run_to(loop, 10);
+  const std::vector<Record> events = of_kind(drain(loop), RecordKind::kEvent);
+  loop.stop();
+  const struct {
+    uint64_t tick;
+    double value;
+  } expected[] = {{3, 0.0}, {6, 1.0}};
+  ASSERT_EQ(events.size(), std::size(expected));
+  for (size_t i = 0; i < events.size(); ++i) {
+    SCOPED_TRACE("event " + std::to_string(i));
+    const EventRecord& event = events[i].event;
+    EXPECT_EQ(event.kind, EventKind::kWorn);
+    EXPECT_EQ(event.tick, expected[i].tick);
+    EXPECT_DOUBLE_EQ(event.t_s, static_cast<double>(expected[i].tick) / kRate_Hz);
+    EXPECT_EQ(event.value, expected[i].value);
+  }
+  const std::vector<Arrival> arrivals = rig.hal.arrivals.all();
+  ASSERT_EQ(arrivals.size(), std::size(expected));
+  for (size_t i = 0; i < arrivals.size(); ++i) {
+    EXPECT_EQ(arrivals[i].kind, CommandKind::kSimWorn);
+    EXPECT_EQ(arrivals[i].tick, expected[i].tick);
+  }
+  EXPECT_TRUE(rig.device.arrivals.all().empty());
 }
 
 TEST(ControlLoop, AnUnknownEffortIsPassedOnAsNaNAndNotCounted) {

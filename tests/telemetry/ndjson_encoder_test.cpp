@@ -322,6 +322,10 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
   ended.value = static_cast<double>(ProtocolState::kEnd);
   EventRecord interrupted = protocol;
   interrupted.value = static_cast<double>(ProtocolState::kInterrupt);
+  EventRecord worn_on = event_with_label(EventKind::kWorn, "");
+  worn_on.value = 1;
+  EventRecord worn_off = worn_on;
+  worn_off.value = 0;
   const Case cases[] = {
       {event_with_label(EventKind::kMark, "lift 1"),
        R"({"type":"event","v":1,"t":2.5,"event":"mark","label":"lift 1"})"},
@@ -349,6 +353,8 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
       {aborted,
        R"({"type":"event","v":1,"t":2.5,"event":"protocol","state":"abort","label":"p.protocol:7: \"Z\" is not a task",)"
        R"("trial":0,"trials":0,"subject":"","condition":"","task":""})"},
+      {worn_on, R"({"type":"event","v":1,"t":2.5,"event":"worn","state":"on"})"},
+      {worn_off, R"({"type":"event","v":1,"t":2.5,"event":"worn","state":"off"})"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.expected);

@@ -128,6 +128,13 @@ TEST(TelemetrySchema, DocumentsEveryFieldTheEncodersWrite) {
     lines.emplace_back();
     encode_event(event, &lines.back());
   }
+  for (double worn : {0.0, 1.0}) {
+    EventRecord event;
+    event.kind = EventKind::kWorn;
+    event.value = worn;
+    lines.emplace_back();
+    encode_event(event, &lines.back());
+  }
   EventRecord trial;
   trial.kind = EventKind::kTrialEnd;
   trial.trial.seconds = std::numeric_limits<double>::quiet_NaN();

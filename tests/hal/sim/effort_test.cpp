@@ -212,7 +212,9 @@ TEST(SimulatedEffort, TheInertiaTermFollowsTheShouldersAccelerationOnASine) {
   }
   // Peak I·q̈ is about 2.7 N·m for the paper's subject.
   EXPECT_GT(inertia * peak_accel, 2.0);
-  EXPECT_LT(max_abs_error_Nm, 0.002 * inertia * peak_accel);
+  // The centred second difference of a sine is off by (ωh)²/12 of its peak (to leading order).
+  const double truncation = (omega * h_s) * (omega * h_s) / 12;
+  EXPECT_LT(max_abs_error_Nm, (1.1 * truncation + 1e-4) * inertia * peak_accel);
   // Gravity is the same at 60 and 120 deg: the difference is the inertia, 2·I·q̈max.
   EXPECT_NEAR(effort_at_bottom_Nm - effort_at_top_Nm, 2 * inertia * peak_accel, 0.04 * inertia * peak_accel);
   EXPECT_GT(effort_at_bottom_Nm, gravity_Nm(profile, 60));

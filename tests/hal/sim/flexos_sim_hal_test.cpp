@@ -9,6 +9,8 @@
 
 #include "src/devices/device.hpp"
 #include "src/hal/sim/flexos_sim_hal.hpp"
+#include "src/model/arm_model.hpp"
+#include "src/model/arm_model_profile.hpp"
 #include "tests/devices/flexos_shipped_profile.hpp"
 
 namespace exo {
@@ -100,6 +102,42 @@ TEST(FlexosSimHal, TheMotorTorqueActsOnlyWhileTheMotorIsEnabled) {
       EXPECT_NEAR(joint_Nm, 1.0, 0.15);  // the arm held still resists the motor
     } else {
       EXPECT_EQ(joint_Nm, 0.0);
+    }
+  }
+}
+
+TEST(FlexosSimHal, WornOffLeavesTheJointTorqueOutOfTheEffortAndOnPutsItBack) {
+  const Profile profile = shipped_flexos_profile();
+  const double gravity_Nm = shoulder_gravity_torque_Nm(arm_model_config_from_profile(profile).value(),
+                                                       anthropometry_from_profile(profile).value(), 90, 0, 0);
+  Rig rig;
+  rig.hal.apply(sim(CommandKind::kSimHold, 90));
+  ActuatorCommand command;
+  for (ArmActuation& arm : command.arm) {
+    arm.motor_torque_Nm = 5.0;
+    arm.motor_enabled = true;
+  }
+  auto step = [&](int ticks) {
+    rig.run(ticks, command);
+    SensorFrame frame;
+    rig.hal.read(&frame);  // the frame of the present tick, with the plant as it is now
+    return frame;
+  };
+  const SensorFrame worn_frame = step(3000);
+  ASSERT_GT(rig.hal.plant(Arm::kLeft).joint_torque_Nm(), 4.0) << "the SEA must give a torque the test can see";
+  EXPECT_NEAR(worn_frame.effort_Nm[0], gravity_Nm - rig.hal.plant(Arm::kLeft).joint_torque_Nm(), 1e-9);
+  const struct {
+    const char* name;
+    bool on;
+  } cases[] = {{"sim worn off", false}, {"sim worn on", true}, {"sim worn off again", false}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    rig.hal.apply(sim(CommandKind::kSimWorn, 0, c.on));
+    const SensorFrame frame = step(1);
+    for (Arm arm : kArms) {
+      SCOPED_TRACE(arm == Arm::kLeft ? "left" : "right");
+      const double joint_Nm = rig.hal.plant(arm).joint_torque_Nm();
+      EXPECT_NEAR(frame.effort_Nm[static_cast<size_t>(index(arm))], c.on ? gravity_Nm - joint_Nm : gravity_Nm, 1e-9);
     }
   }
 }

@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "src/devices/device.hpp"
+#include "src/model/arm_model.hpp"
+#include "src/model/arm_model_profile.hpp"
+#include "src/model/spring_torque.hpp"
 #include "tests/hal/sim/shipped_profile.hpp"
 
 namespace exo {
@@ -53,6 +56,12 @@ LoopCommand hold(double angle_deg, ArmMask arms = ArmMask::both()) {
 
 LoopCommand noise(bool on) {
   LoopCommand c = command(CommandKind::kSimNoise);
+  c.flag = on;
+  return c;
+}
+
+LoopCommand worn(bool on) {
+  LoopCommand c = command(CommandKind::kSimWorn);
   c.flag = on;
   return c;
 }
@@ -235,6 +244,47 @@ TEST(SimHal, LiveNoiseChangeTakesEffectAfterParamChanged) {
     rig->hal->read(&frame);
     ASSERT_EQ(frame.arm[0].theta_deg, 90.0);
     rig->hal->write(spindles_to(0.0, false));
+  }
+}
+
+TEST(SimHal, WornOffLeavesTheSpringOutOfTheEffortAndOnPutsItBack) {
+  const Profile profile = shipped_hpulse_profile();
+  const double gravity_Nm = shoulder_gravity_torque_Nm(arm_model_config_from_profile(profile).value(),
+                                                       anthropometry_from_profile(profile).value(), 90, 0, 0);
+  SpringConfig spring;
+  spring.range_mm = profile.value("spindle.range_mm");
+  spring.peak_torque_min_Nm = profile.value("spring.peak_torque_min_Nm");
+  spring.peak_torque_max_Nm = profile.value("spring.peak_torque_max_Nm");
+  spring.shape_x_deg = profile.find_table("spring.shape")->x;
+  spring.shape_y = profile.find_table("spring.shape")->y;
+  const double pretension_mm = 3 * profile.value("spindle.mm_per_level");  // level 3
+  auto rig = configured(5, profile);
+  rig->hal->apply(hold(90.0));
+  auto step = [&](int ticks) {
+    for (int tick = 0; tick < ticks; ++tick) rig->hal->write(spindles_to(pretension_mm));
+    SensorFrame frame;
+    rig->hal->read(&frame);
+    return frame;
+  };
+  const SensorFrame worn_frame = step(30000);  // the arm at 90 deg, the spindle at the pre-tension
+  ASSERT_NEAR(rig->hal->true_spindle_mm(Arm::kLeft), pretension_mm, 1e-6);
+  const double spring_Nm = spring_torque_Nm(spring, 90, rig->hal->true_spindle_mm(Arm::kLeft));
+  ASSERT_GT(spring_Nm, 1.0) << "the spring must give a torque the test can see";
+  for (size_t arm = 0; arm < 2; ++arm) EXPECT_NEAR(worn_frame.effort_Nm[arm], gravity_Nm - spring_Nm, 1e-9);
+  const struct {
+    const char* name;
+    bool on;
+  } cases[] = {{"sim worn off", false}, {"sim worn on", true}, {"sim worn off again", false}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    rig->hal->apply(worn(c.on));
+    const SensorFrame frame = step(1);
+    for (size_t arm = 0; arm < 2; ++arm) {
+      SCOPED_TRACE("arm " + std::to_string(arm));
+      const double expected_Nm = c.on ? gravity_Nm - spring_torque_Nm(spring, 90, rig->hal->true_spindle_mm(Arm::kLeft))
+                                      : gravity_Nm;
+      EXPECT_NEAR(frame.effort_Nm[arm], expected_Nm, 1e-9);
+    }
   }
 }
 
