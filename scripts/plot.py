@@ -392,6 +392,11 @@ def main(argv):
         return EXIT_NOINPUT
 
     out_dir = args.out or os.path.dirname(os.path.abspath(args.recording))
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as error:
+        print(f"{out_dir}: cannot create: {error.strerror}", file=sys.stderr)
+        return EXIT_IOERR
     stem = os.path.splitext(os.path.basename(args.recording))[0]
     figures = (("panel", draw_panel, "no sample or window records"),
                ("levels", draw_levels, "no trial with a level"),

@@ -88,8 +88,15 @@ std::string history_path(const Options& options) {
   return "";
 }
 
+/// Now, or the time SOURCE_DATE_EPOCH gives (whole seconds since 1970, the
+/// reproducible-builds convention), so that two runs can give the same bytes.
 std::string wall_time_utc() {
-  const std::time_t now = std::time(nullptr);
+  std::time_t now = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != '\0') {
+    char* end = nullptr;
+    const long long seconds = std::strtoll(epoch, &end, 10);
+    if (*end == '\0' && seconds >= 0) now = static_cast<std::time_t>(seconds);
+  }
   std::tm tm{};
   gmtime_r(&now, &tm);
   char text[32];

@@ -141,6 +141,22 @@ TEST(ProtocolE2e, TheSameSeedGivesByteIdenticalRecordingsAndAnotherSeedAnotherOr
   EXPECT_FALSE(recordings[0] == recordings[2]);
 }
 
+TEST(ProtocolE2e, WithSourceDateEpochTheSameSeedGivesTheSameBytesHeaderIncluded) {
+  ScratchDir dir;
+  write_file(dir / "s1.protocol", shortened("hpulse-session1.protocol", kSessionOneEdits));
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  std::vector<std::string> recordings;
+  for (int run_index = 0; run_index < 2; ++run_index) {
+    const RunResult run = run_exoctl(dir, {"--fast", "--seed", "5", "--script", "s1.protocol", "--record", "rec.ndjson"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    recordings.push_back(read_file(dir / "rec.ndjson"));
+  }
+  unsetenv("SOURCE_DATE_EPOCH");
+  ASSERT_FALSE(recordings[0].empty());
+  EXPECT_TRUE(recordings[0] == recordings[1]) << "same seed and epoch, same bytes";
+  EXPECT_NE(recordings[0].find("\"start_wall_time\":\"2023-11-14T22:13:20Z\""), std::string::npos);
+}
+
 TEST(ProtocolE2e, AShortenedSessionTwoRunsEveryConditionWithOneTaskOrderPerSubject) {
   ScratchDir dir;
   const std::string text = shortened("hpulse-session2.protocol", kSessionTwoEdits);
