@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/commands/capture_sink.hpp"
 #include "tests/commands/fake_rig.hpp"
 
 namespace exo {
@@ -68,37 +69,8 @@ struct Session {
   Context context;
 };
 
-/// What a capturing sink received; shared so that it outlives the sink.
-struct Captured {
-  std::mutex mutex;
-  std::string bytes;
-
-  std::string text() {
-    std::lock_guard<std::mutex> lock(mutex);
-    return bytes;
-  }
-  std::vector<json> records() {
-    std::vector<json> parsed;
-    std::istringstream lines(text());
-    for (std::string line; std::getline(lines, line);) parsed.push_back(json::parse(line));
-    return parsed;
-  }
-};
-
-class CaptureSink final : public Sink {
- public:
-  explicit CaptureSink(std::shared_ptr<Captured> captured) : captured_(std::move(captured)) {}
-  Status write(std::string_view bytes) override {
-    std::lock_guard<std::mutex> lock(captured_->mutex);
-    captured_->bytes.append(bytes);
-    return Status::Ok();
-  }
-  Status flush() override { return Status::Ok(); }
-  std::string describe() const override { return "capture"; }
-
- private:
-  std::shared_ptr<Captured> captured_;
-};
+using exo::test::Captured;
+using exo::test::CaptureSink;
 
 /// Adds a stream of samples at 100 Hz, events and windows to a capture.
 std::shared_ptr<Captured> add_capture_stream(Session& session) {

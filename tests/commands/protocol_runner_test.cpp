@@ -17,6 +17,7 @@
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
 #include "commands/protocol_sha256.hpp"
+#include "tests/commands/capture_sink.hpp"
 #include "tests/commands/fake_rig.hpp"
 
 namespace exo {
@@ -50,35 +51,8 @@ Profile fake_profile() {
 
 Status accept_any_profile(const Profile&) { return Status::Ok(); }
 
-struct Captured {
-  std::mutex mutex;
-  std::string bytes;
-  std::vector<json> events() {
-    std::lock_guard<std::mutex> lock(mutex);
-    std::vector<json> parsed;
-    std::istringstream lines(bytes);
-    for (std::string line; std::getline(lines, line);) {
-      json record = json::parse(line);
-      if (record["type"] == "event") parsed.push_back(record);
-    }
-    return parsed;
-  }
-};
-
-class CaptureSink final : public Sink {
- public:
-  explicit CaptureSink(std::shared_ptr<Captured> captured) : captured_(std::move(captured)) {}
-  Status write(std::string_view bytes) override {
-    std::lock_guard<std::mutex> lock(captured_->mutex);
-    captured_->bytes.append(bytes);
-    return Status::Ok();
-  }
-  Status flush() override { return Status::Ok(); }
-  std::string describe() const override { return "capture"; }
-
- private:
-  std::shared_ptr<Captured> captured_;
-};
+using exo::test::Captured;
+using exo::test::CaptureSink;
 
 /// A fake rig's loop, writer, context and registry, with an event capture and a
 /// scratch folder for protocol files.

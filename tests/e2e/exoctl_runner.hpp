@@ -66,10 +66,11 @@ inline std::string shell_quote(const std::string& word) {
   return quoted + "'";
 }
 
-/// Runs `exoctl ARGS` in `dir` with `input` on stdin (empty: /dev/null).
-inline RunResult run_exoctl(const ScratchDir& dir, const std::vector<std::string>& args,
+/// Runs the shell command `program` followed by the quoted `args` in `dir`, with
+/// `input` on stdin (empty: /dev/null), and collects its exit code and output.
+inline RunResult run_in_dir(const ScratchDir& dir, const std::string& program, const std::vector<std::string>& args,
                             const std::string& input = "") {
-  std::string command = "cd " + shell_quote(dir.path().string()) + " && " + shell_quote(exoctl_path());
+  std::string command = "cd " + shell_quote(dir.path().string()) + " && " + program;
   for (const std::string& arg : args) command += " " + shell_quote(arg);
   if (input.empty()) {
     command += " < /dev/null";
@@ -84,6 +85,12 @@ inline RunResult run_exoctl(const ScratchDir& dir, const std::vector<std::string
   result.out = read_file(dir / "stdout.txt");
   result.err = read_file(dir / "stderr.txt");
   return result;
+}
+
+/// Runs `exoctl ARGS` in `dir` with `input` on stdin (empty: /dev/null).
+inline RunResult run_exoctl(const ScratchDir& dir, const std::vector<std::string>& args,
+                            const std::string& input = "") {
+  return run_in_dir(dir, shell_quote(exoctl_path()), args, input);
 }
 
 /// Starts `exoctl ARGS` in `dir` without waiting for it (stdin /dev/null, stdout and

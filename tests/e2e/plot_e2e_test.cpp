@@ -18,18 +18,10 @@ using exo::test::FixtureTrial;
 using exo::test::num;
 using exo::test::trial_event;
 
-/// Runs `python3 scripts/plot.py ARGS` in `dir`.
+/// Runs `/usr/bin/python3 scripts/plot.py ARGS` in `dir` (Debian's python, which has
+/// python3-matplotlib, whatever `python3` the PATH finds first).
 RunResult run_plot(const ScratchDir& dir, const std::vector<std::string>& args) {
-  std::string command = "cd " + shell_quote(dir.path().string()) + " && /usr/bin/python3 " +
-                        shell_quote(std::string(EXO_SOURCE_DIR) + "/scripts/plot.py");
-  for (const std::string& arg : args) command += " " + shell_quote(arg);
-  command += " < /dev/null > stdout.txt 2> stderr.txt";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = read_file(dir / "stdout.txt");
-  result.err = read_file(dir / "stderr.txt");
-  return result;
+  return run_in_dir(dir, "/usr/bin/python3 " + shell_quote(std::string(EXO_SOURCE_DIR) + "/scripts/plot.py"), args);
 }
 
 /// Fails the test with the fix when matplotlib is missing (exit 69).
