@@ -218,6 +218,8 @@ std::string two_decimals(std::optional<double> value) {
   if (!value) return "-";
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", *value);
+  // A value that rounds to zero prints as 0.00, whatever its sign.
+  if (std::string_view(text) == "-0.00") return "0.00";
   return text;
 }
 
