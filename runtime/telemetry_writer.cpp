@@ -225,7 +225,7 @@ void TelemetryWriter::dispatch(const Record& record) {
     case RecordKind::kEvent:
       note_tick(record.event.tick);
       for (const auto& stream : streams_) {
-        if (!in_window(*stream, record.event.tick) || !stream->config.events) continue;
+        if (!in_window(*stream, record.event.tick, /*event=*/true) || !stream->config.events) continue;
         encode_event(record.event, &stream->pending);
         ++stream->pending_records;
       }
@@ -242,8 +242,9 @@ void TelemetryWriter::dispatch(const Record& record) {
   }
 }
 
-bool TelemetryWriter::in_window(Stream& stream, uint64_t tick) {
+bool TelemetryWriter::in_window(Stream& stream, uint64_t tick, bool event) {
   if (stream.state != Stream::State::kOpen) return false;
+  if (event && tick == stream.config.stop_tick) return true;
   if (tick >= stream.config.stop_tick) {
     end_stream(stream, EndReason::kStreamStopped,
                static_cast<double>(stream.config.stop_tick) / loop_rate_Hz_);

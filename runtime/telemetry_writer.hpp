@@ -51,8 +51,10 @@ struct StreamInfo {
 /// add_stream(), stop_stream(), stop_all() and list() may be called from any thread.
 ///
 /// Per stream: sample records whose tick is in [start_tick, stop_tick) and a multiple
-/// of divisor = round(loop_rate_Hz / rate_Hz), with seq = tick / divisor; window and
-/// event records whose tick is in the window; once per drain pass, a drops record
+/// of divisor = round(loop_rate_Hz / rate_Hz), with seq = tick / divisor; window
+/// records whose tick is in that window, and event records whose tick is in
+/// [start_tick, stop_tick] — the events applied at the stop tick itself are the last
+/// of the stream (`trial ...; telemetry stop` keeps the trial's end); once per drain pass, a drops record
 /// when the loop's drop counter rose; an end record when the loop stops (kEnd), the
 /// stop tick is reached (at once if the loop has already ended), or the writer stops.
 /// A stream whose sink fails is closed with the sink's message and the others go on.
@@ -107,8 +109,9 @@ class TelemetryWriter {
   /// `shutdown` ends every stream still open. Returns the records popped.
   size_t drain_pass(bool shutdown);
   void dispatch(const Record& record);
-  /// False when `stream` does not take a record of `tick` (ending it past its stop).
-  bool in_window(Stream& stream, uint64_t tick);
+  /// False when `stream` does not take a record of `tick` (ending it past its stop);
+  /// an event record is taken at the stop tick too.
+  bool in_window(Stream& stream, uint64_t tick, bool event = false);
   void note_tick(uint64_t tick);
   void report_drops();
   void end_stream(Stream& stream, EndReason reason, double t_s);

@@ -267,6 +267,21 @@ TEST_F(TelemetryWriterTest, WindowAndEventRecordsPassUndecimatedInsideTheWindow)
   }
 }
 
+TEST_F(TelemetryWriterTest, EventsAppliedAtTheStopTickAreTheLastRecordsOfTheStream) {
+  // `trial ...; telemetry stop`: the trial's end event is stamped at the stop tick.
+  const std::shared_ptr<Captured> captured = add({.rate_Hz = 1000, .stop_tick = 60});
+  for (uint64_t tick = 58; tick <= 61; ++tick) {
+    push(mark_record(tick));    // commands are applied before the tick's sample
+    push(sample_record(tick));
+  }
+  writer_.drain_now();
+  std::vector<std::pair<std::string, double>> seen;
+  for (const json& record : captured->records()) seen.emplace_back(record["type"], record["t"]);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"event", 0.058}, {"sample", 0.058}, {"event", 0.059}, {"sample", 0.059}, {"event", 0.06}, {"end", 0.06}};
+  EXPECT_EQ(seen, expected);
+}
+
 TEST_F(TelemetryWriterTest, TheHeaderLineIsWrittenFirst) {
   int id = 0;
   const auto captured = add({.rate_Hz = 1000}, &id, R"({"type":"header","v":1})");
