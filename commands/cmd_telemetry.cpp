@@ -83,6 +83,11 @@ Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view>
     return Status::Error("telemetry start: --to: expected stdout or file:PATH, got '" + to + "'");
   }
   if (config.samples) c.loop().want_samples(true);
+  // The operator hears of a failed stream once, when it fails; `telemetry list` keeps
+  // showing it. The session goes on either way.
+  c.writer().set_failure_handler([](int stream_id, const std::string& message) {
+    spdlog::error("telemetry: stream #{} closed: {}", stream_id, message);
+  });
   const int id = c.writer().add_stream(std::move(sink), config, std::move(header));
   if (to == "stdout") c.stdout_streaming = true;
   spdlog::info("telemetry: stream #{} to {} at {} Hz", id, to, number_text(config.rate_Hz));

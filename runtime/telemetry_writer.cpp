@@ -175,18 +175,32 @@ size_t TelemetryWriter::drain_pass(bool shutdown) {
     }
   }
   write_out();
-  std::lock_guard<std::mutex> lock(mutex_);
-  for (Stream* stream : io_streams_) {
-    if (stream->io_status.ok()) {
-      stream->written += stream->io_records;
-    } else {
-      stream->failed = true;
-      stream->message = stream->io_status.message();
+  std::vector<std::pair<int, std::string>> failures;
+  FailureHandler on_failure;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (Stream* stream : io_streams_) {
+      if (stream->io_status.ok()) {
+        stream->written += stream->io_records;
+      } else {
+        stream->failed = true;
+        stream->message = stream->io_status.message();
+        failures.emplace_back(stream->id, stream->message);
+      }
+      if (stream->io_close || !stream->io_status.ok()) stream->state = Stream::State::kClosed;
     }
-    if (stream->io_close || !stream->io_status.ok()) stream->state = Stream::State::kClosed;
+    io_streams_.clear();
+    if (!failures.empty()) on_failure = on_failure_;
   }
-  io_streams_.clear();
+  if (on_failure) {
+    for (const auto& [id, message] : failures) on_failure(id, message);
+  }
   return popped;
+}
+
+void TelemetryWriter::set_failure_handler(FailureHandler handler) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  on_failure_ = std::move(handler);
 }
 
 void TelemetryWriter::write_out() {

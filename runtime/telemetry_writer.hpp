@@ -8,6 +8,7 @@
 /// the loop (a full ring costs dropped records, counted by the loop and reported).
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -57,11 +58,17 @@ struct StreamInfo {
 /// of the stream (`trial ...; telemetry stop` keeps the trial's end); once per drain pass, a drops record
 /// when the loop's drop counter rose; an end record when the loop stops (kEnd), the
 /// stop tick is reached (at once if the loop has already ended), or the writer stops.
-/// A stream whose sink fails is closed with the sink's message and the others go on.
+/// A stream whose sink fails is closed with the sink's message and the others go on;
+/// the lines the sink refused are dropped (a sink takes whole lines only, so what it
+/// did write ends at a complete line), list() shows the stream failed, and the
+/// failure handler (if any) is told once.
 /// Every drain pass ends by writing and flushing what each stream got in it, so a
 /// reader behind a pipe or terminal never waits longer than one pass.
 class TelemetryWriter {
  public:
+  /// Told about a stream whose sink failed: its id and the sink's one-line message.
+  using FailureHandler = std::function<void(int id, const std::string& message)>;
+
   /// Time the thread sleeps when the ring is empty, ns.
   static constexpr long kIdleSleep_ns = 1'000'000;
 
@@ -100,6 +107,10 @@ class TelemetryWriter {
   void stop_all(uint64_t stop_tick);
   /// Every stream added so far, open or stopped, by id.
   std::vector<StreamInfo> list() const;
+  /// Replaces the failure handler (empty: none). It is called once per failed stream,
+  /// on the thread that drains, outside the writer's lock (it may call list()); it must
+  /// not call stop() or drain_now().
+  void set_failure_handler(FailureHandler handler);
 
  private:
   struct Stream;
@@ -128,6 +139,7 @@ class TelemetryWriter {
   uint64_t last_tick_ = 0;       ///< tick of the last record seen; guarded by mutex_
   bool loop_ended_ = false;      ///< kEnd was the last record seen; guarded by mutex_
   uint64_t reported_drops_ = 0;  ///< drop count at the last drops report; guarded
+  FailureHandler on_failure_;    // guarded by mutex_
 
   std::vector<Stream*> io_streams_;  ///< streams with output this pass (drain side only)
   std::thread thread_;

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages exoctl needs, if any is missing. Idempotent; quiet when all are present.
 set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libedit-dev libbenchmark-dev rt-tests jq python3-matplotlib)
+          libgtest-dev libgmock-dev libedit-dev libbenchmark-dev rt-tests jq python3-matplotlib
+          clang)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -38,3 +38,6 @@ exo_test(test_e2e       e2e       LIBS exo_console nlohmann_json::nlohmann_json 
 if(TARGET test_e2e)
   add_dependencies(test_e2e exoctl)
 endif()
+
+# Fuzz targets; their corpora are replayed by the normal suite (label `fuzz`).
+add_subdirectory(fuzz)

@@ -68,7 +68,8 @@ class FdSink : public Sink {
 /// buffer exceeds kFlushBytes). A write error (ENOSPC, EIO, ...) truncates the file to
 /// its last complete line, closes it and fails the sink with
 /// "PATH: write failed: REASON" (e.g. "No space left on device"); the file stays valid
-/// NDJSON.
+/// NDJSON. Where a partly written line cannot be cut off (a pipe or device given as the
+/// path), the message ends with " (last line left incomplete)".
 class FileSink : public Sink {
  public:
   static constexpr size_t kFlushBytes = FdSink::kFlushBytes;

@@ -10,12 +10,14 @@
 #include <chrono>
 #include <map>
 #include <regex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "commands/protocol_parser.hpp"
 #include "commands/protocol_sha256.hpp"
+#include "src/core/number_text.hpp"
 #include "tests/e2e/exoctl_runner.hpp"
 
 namespace exo::testing {
@@ -175,6 +177,57 @@ TEST(ProtocolE2e, AShortenedSessionTwoRunsEveryConditionWithOneTaskOrderPerSubje
   }
   EXPECT_TRUE(fixed_level_4);
   EXPECT_TRUE(adaptive);
+}
+
+const std::vector<std::pair<std::string, std::string>> kFlexosEdits = {
+    {"list subjects S01 S02 S03 S04 S05 S06 S07 S08 S09 S10 S11 S12", "list subjects S01 S02"},
+    {"--seconds 60", "--seconds 8"},
+    {"list seconds_isometric 120", "list seconds_isometric 8"},
+    {"list seconds_dynamic 120", "list seconds_dynamic 8"},
+    {"list seconds_carrying 600", "list seconds_carrying 8"},
+    {"stand 10", "stand 1"},
+    {"rest 60", "rest 1"}};
+
+TEST(ProtocolE2e, AShortenedFlexosProtocolRunsRomFirstThenBothConditionsWithTheirMasses) {
+  ScratchDir dir;
+  const std::string text = shortened("flexos.protocol", kFlexosEdits);
+  write_file(dir / "fx.protocol", text);
+  const RunResult run = run_exoctl(
+      dir, {"--device", "flexos", "--fast", "--seed", "4", "--script", "fx.protocol", "--record", "rec.ndjson"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
+  const std::vector<std::vector<std::string>> expected = expected_trials(text, "fx.protocol", 4);
+  ASSERT_EQ(expected.size(), 22u) << "per subject: ROM, then 2 conditions x (2 + 2 + 1) trials";
+  expect_trials_in_order(records, expected);
+  // Per subject and condition: isometric and dynamic with 3 and 5 kg, carrying with 3 kg only.
+  std::map<std::string, std::multiset<std::string>> masses;
+  std::vector<std::string> first_task_of_subject;
+  std::string subject;
+  for (const json& event : events_of(records, "trial_start")) {
+    if (event["subject"] != subject) {
+      subject = event["subject"];
+      first_task_of_subject.push_back(event["task"]);
+    }
+    if (event["task"] == "rom") continue;
+    masses[subject + " " + std::string(event["condition"])].insert(std::string(event["task"]) + " " +
+                                                                  exo::number_text(event["load_kg"]));
+  }
+  EXPECT_EQ(first_task_of_subject, (std::vector<std::string>{"rom", "rom"}));
+  const std::multiset<std::string> per_condition = {"carrying 3", "dynamic 3", "dynamic 5", "isometric 3",
+                                                    "isometric 5"};
+  ASSERT_EQ(masses.size(), 4u);
+  for (const auto& [key, set] : masses) {
+    SCOPED_TRACE(key);
+    EXPECT_EQ(set, per_condition);
+  }
+  // The IMU calibration of each subject succeeded; w.o. Exo takes the exoskeleton off.
+  const std::vector<json> calibrations = events_of(records, "calibration");
+  ASSERT_EQ(calibrations.size(), 2u);
+  for (const json& c : calibrations) EXPECT_EQ(c["result"], "ok");
+  bool off = false;
+  for (const json& worn : events_of(records, "worn")) off = off || worn["state"] == "off";
+  EXPECT_TRUE(off);
+  EXPECT_EQ(events_of(records, "protocol").back()["state"], "end");
 }
 
 TEST(ProtocolE2e, ABadLineMidRunStopsAtASafeStateAndRecordsWhereItStopped) {

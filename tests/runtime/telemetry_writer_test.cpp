@@ -371,6 +371,44 @@ TEST_F(TelemetryWriterTest, AFailingSinkStopsOnlyItsOwnStream) {
   EXPECT_EQ(seqs(captured->records()).size(), 200u);
 }
 
+TEST_F(TelemetryWriterTest, AFailedStreamIsReportedOnceAndTheOthersKeepReceivingSamples) {
+  std::vector<std::pair<int, std::string>> reports;
+  writer_.set_failure_handler(
+      [&reports](int id, const std::string& message) { reports.emplace_back(id, message); });
+  const int broken = writer_.add_stream(
+      std::make_unique<CaptureSink>(std::make_shared<Captured>(), true), {.rate_Hz = 1000}, "");
+  int healthy = 0;
+  const auto captured = add({.rate_Hz = 1000}, &healthy);
+  push_samples(0, 100);
+  writer_.drain_now();
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].first, broken);
+  EXPECT_EQ(reports[0].second, "capture: broken pipe");
+  // Later passes: the failed stream is not reported again, the other one goes on.
+  push_samples(100, 300);
+  writer_.drain_now();
+  push(end_record(300));
+  writer_.drain_now();
+  EXPECT_EQ(reports.size(), 1u);
+  EXPECT_EQ(info(broken).records_written, 0u);
+  const std::vector<json> records = captured->records();
+  EXPECT_EQ(seqs(records).size(), 300u);
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back()["type"], "end");
+  EXPECT_FALSE(info(healthy).failed);
+}
+
+TEST_F(TelemetryWriterTest, AStreamThatEndsNormallyIsNotReportedAsFailed) {
+  int reports = 0;
+  writer_.set_failure_handler([&reports](int, const std::string&) { ++reports; });
+  add({.rate_Hz = 100});
+  push_samples(0, 50);
+  push(end_record(50));
+  writer_.drain_now();
+  writer_.stop();
+  EXPECT_EQ(reports, 0);
+}
+
 TEST_F(TelemetryWriterTest, RejectsMissingSinksAndRatesThatDoNotDivideTheLoopRate) {
   struct Case {
     double rate_Hz;

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -179,6 +180,69 @@ TEST(FileSink, AFailedWriteLeavesTheFileEndingAtItsLastCompleteLine) {
   }
   EXPECT_TRUE(sink.failed());
   EXPECT_EQ(read_file(path), first);
+  opened.value().reset();
+  std::remove(path.c_str());
+}
+
+/// The lines of `text`, each of which must parse as JSON; `text` must be empty or end
+/// with a newline.
+size_t count_json_lines(const std::string& text) {
+  EXPECT_TRUE(text.empty() || text.back() == '\n') << text;
+  std::istringstream lines(text);
+  size_t count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    EXPECT_FALSE(nlohmann::json::parse(line, nullptr, false).is_discarded()) << line;
+  }
+  return count;
+}
+
+TEST(FileSink, AWriteStoppedAnywhereLeavesOnlyCompleteLinesThatParse) {
+  // Two batches (two flushes); the second is cut at every byte of its lines in turn.
+  const std::string first = "{\"type\":\"header\",\"v\":1}\n";
+  const std::string second =
+      "{\"type\":\"sample\",\"seq\":0}\n{\"type\":\"sample\",\"seq\":1,\"pad\":\"xx\"}\n"
+      "{\"type\":\"end\",\"v\":1}\n";
+  for (size_t cut = 0; cut < second.size(); ++cut) {
+    SCOPED_TRACE("cut after " + std::to_string(cut) + " bytes of the second batch");
+    const std::string path = temp_path("cut.ndjson");
+    auto opened = FileSink::open(path);
+    ASSERT_TRUE(opened.ok()) << opened.status().message();
+    FileSink& sink = *opened.value();
+    ASSERT_TRUE(sink.write(first).ok());
+    ASSERT_TRUE(sink.flush().ok());
+    {
+      FileSizeLimit limit(first.size() + cut);
+      ASSERT_TRUE(sink.write(second).ok());
+      EXPECT_FALSE(sink.flush().ok());
+    }
+    EXPECT_TRUE(sink.failed());
+    opened.value().reset();
+    const std::string text = read_file(path);
+    // The file holds the first batch and the second's lines that fitted whole.
+    const size_t kept = second.rfind('\n', cut == 0 ? 0 : cut - 1);
+    const std::string expected =
+        first + (kept == std::string::npos || cut == 0 ? "" : second.substr(0, kept + 1));
+    EXPECT_EQ(text, expected);
+    EXPECT_GE(count_json_lines(text), 1u);
+    std::remove(path.c_str());
+  }
+}
+
+TEST(FileSink, AFailedSinkNeitherWritesNorTruncatesAnyMore) {
+  const std::string path = temp_path("after.ndjson");
+  auto opened = FileSink::open(path);
+  ASSERT_TRUE(opened.ok()) << opened.status().message();
+  FileSink& sink = *opened.value();
+  const std::string line = "{\"n\":1}\n";
+  ASSERT_TRUE(sink.write(line).ok());
+  {
+    FileSizeLimit limit(line.size() + 3);
+    ASSERT_TRUE(sink.write(line).ok());
+    EXPECT_FALSE(sink.flush().ok());
+  }
+  EXPECT_FALSE(sink.write(line).ok());
+  EXPECT_FALSE(sink.flush().ok());
+  EXPECT_EQ(read_file(path), line);
   opened.value().reset();
   std::remove(path.c_str());
 }

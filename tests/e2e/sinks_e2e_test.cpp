@@ -1,0 +1,158 @@
+// End-to-end: telemetry sinks that fail (a reader that goes away, a full disk) and a
+// recording cut short by a signal. A failed stream stops and is reported; the session
+// goes on; every recording parses as NDJSON.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+#include "tests/e2e/exoctl_runner.hpp"
+
+namespace exo::testing {
+namespace {
+
+using nlohmann::json;
+
+/// Waits until `path` holds at least `bytes` bytes; a guard of 20 s against a run that
+/// never gets there.
+void wait_for_bytes(const std::filesystem::path& path, size_t bytes) {
+  const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (read_file(path).size() < bytes && std::chrono::steady_clock::now() < guard)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
+/// The lines of `text` after the last newline are the only ones that may be cut short;
+/// every line before parses. Returns the complete lines, parsed.
+std::vector<json> complete_lines(const std::string& text) {
+  const size_t end = text.rfind('\n');
+  if (end == std::string::npos) return {};
+  std::string bad_line;
+  std::vector<json> records = parse_ndjson(text.substr(0, end + 1), &bad_line);
+  EXPECT_TRUE(bad_line.empty()) << "does not parse: " << bad_line;
+  return records;
+}
+
+TEST(SinksE2e, ABrokenPipeOnStdoutClosesTheStreamAndTheSessionGoesOn) {
+  ScratchDir dir;
+  // The reader takes 100 bytes and goes away; exoctl's own exit code is kept in code.txt.
+  const std::string session = "telemetry start; sim hold 90; wait 30; mark after; status";
+  const std::string pipeline = "{ " + shell_quote(exoctl_path()) + " --fast -c " + shell_quote(session) +
+                               "; echo $? > code.txt; } | head -c 100 > /dev/null";
+  const RunResult run = run_in_dir(dir, "sh -c " + shell_quote(pipeline), {});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(read_file(dir / "code.txt"), "0\n") << run.err;
+  EXPECT_NE(run.err.find("telemetry: stream #1 closed: stdout: broken pipe"), std::string::npos) << run.err;
+  // Once, not at every later write.
+  EXPECT_EQ(run.err.find("broken pipe"), run.err.rfind("broken pipe")) << run.err;
+}
+
+TEST(SinksE2e, AFullDiskClosesTheFileStreamReportsItAndTheOtherStreamGoesOn) {
+  ScratchDir dir;
+  // Real time, so that the writer has written (and failed) before 'telemetry list'.
+  const RunResult run = run_exoctl(
+      dir, {"--no-rt", "-c",
+            "telemetry start --to file:/dev/full; telemetry start --to file:rec.ndjson; sim hold 90; mode fixed; "
+            "wait 0.5; telemetry list; status"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string reason = "/dev/full: write failed: No space left on device";
+  EXPECT_NE(run.err.find("telemetry: stream #1 closed: " + reason), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find(reason), run.err.rfind(reason)) << "reported more than once: " << run.err;
+  const size_t listed = run.out.find("#1  file /dev/full");
+  ASSERT_NE(listed, std::string::npos) << run.out;
+  const std::string line = run.out.substr(listed, run.out.find('\n', listed) - listed);
+  EXPECT_NE(line.find("failed: " + reason), std::string::npos) << line;
+  EXPECT_NE(run.out.find("#2  file rec.ndjson"), std::string::npos) << run.out;
+  // The other stream is whole: header, samples, closing record.
+  const std::string text = read_file(dir / "rec.ndjson");
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  const std::vector<json> records = complete_lines(text);
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.front()["type"], "header");
+  EXPECT_FALSE(of_type(records, "sample").empty());
+  EXPECT_EQ(records.back()["type"], "end");
+}
+
+TEST(SinksE2e, ARecordingKilledWithSigkillParsesUpToItsLastLine) {
+  ScratchDir dir;
+  const pid_t pid = spawn_exoctl(
+      dir, {"--no-rt", "-c", "telemetry start --rate 1000 --to file:rec.ndjson; sim hold 90; mode fixed; wait 30"});
+  ASSERT_GT(pid, 0);
+  wait_for_bytes(dir / "rec.ndjson", 64 * 1024);
+  kill(pid, SIGKILL);
+  EXPECT_EQ(wait_exoctl(pid), 128 + SIGKILL);
+  // Nothing could close the file, so it has no closing record. The writer hands the
+  // file whole lines per write(2) call, so in practice it ends with a newline; a kill
+  // inside a write that spans pages could still leave part of one line, so only the
+  // last line is allowed to be incomplete.
+  const std::string text = read_file(dir / "rec.ndjson");
+  const std::vector<json> records = complete_lines(text);
+  ASSERT_GT(records.size(), 2u);
+  EXPECT_EQ(records.front()["type"], "header");
+  EXPECT_FALSE(of_type(records, "sample").empty());
+  EXPECT_TRUE(of_type(records, "end").empty());
+  const std::string tail = text.substr(text.rfind('\n') + 1);
+  EXPECT_LT(tail.size(), 4096u) << "more than one line after the last newline";
+  EXPECT_EQ(tail.find('\n'), std::string::npos);
+}
+
+struct SignalCase {
+  int signal_number;
+  int exit_code;
+  const char* said;
+};
+
+constexpr SignalCase kSignals[] = {{SIGINT, 130, "interrupted"}, {SIGTERM, 143, "terminated"}};
+
+TEST(SinksE2e, SigintOrSigtermMidRecordingClosesTheFileWithItsEndRecord) {
+  for (const SignalCase& c : kSignals) {
+    SCOPED_TRACE(c.said);
+    ScratchDir dir;
+    const pid_t pid = spawn_exoctl(
+        dir, {"--no-rt", "-c", "telemetry start --to file:rec.ndjson; sim hold 90; mode fixed; wait 30"});
+    ASSERT_GT(pid, 0);
+    wait_for_bytes(dir / "rec.ndjson", 4 * 1024);
+    kill(pid, c.signal_number);
+    EXPECT_EQ(wait_exoctl(pid), c.exit_code);
+    const std::string text = read_file(dir / "rec.ndjson");
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(text.back(), '\n');
+    const std::vector<json> records = complete_lines(text);
+    ASSERT_GT(records.size(), 2u);
+    EXPECT_EQ(records.front()["type"], "header");
+    EXPECT_FALSE(of_type(records, "sample").empty());
+    EXPECT_EQ(records.back()["type"], "end");
+    EXPECT_EQ(of_type(records, "end").size(), 1u);
+    EXPECT_NE(read_file(dir / "stderr.txt").find(std::string("exoctl: ") + c.said), std::string::npos);
+  }
+}
+
+TEST(SinksE2e, SigtermDuringAProtocolStopsItAtASafeStateAndExits143) {
+  ScratchDir dir;
+  write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nmode fixed\nmark a\nwait 60\nmark never\n");
+  const pid_t pid = spawn_exoctl(dir, {"--no-rt", "--script", "p.protocol", "--record", "rec.ndjson"});
+  ASSERT_GT(pid, 0);
+  const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (read_file(dir / "rec.ndjson").find("\"mark\"") == std::string::npos &&
+         std::chrono::steady_clock::now() < guard)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exoctl(pid), 143);
+  const std::vector<json> records = complete_lines(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back()["type"], "end");
+  std::vector<json> protocol;
+  std::vector<json> modes;
+  for (const json& event : of_type(records, "event")) {
+    if (event.value("event", "") == "protocol") protocol.push_back(event);
+    if (event.value("event", "") == "mode") modes.push_back(event);
+  }
+  ASSERT_EQ(protocol.size(), 2u);
+  EXPECT_EQ(protocol[1]["state"], "interrupt");
+  ASSERT_FALSE(modes.empty());
+  EXPECT_EQ(modes.back()["mode"], "off");
+}
+
+}  // namespace
+}  // namespace exo::testing
