@@ -118,8 +118,12 @@ class Parser {
       }
       node.kind = ProtocolNode::Kind::kFor;
     }
+    const bool opens = keyword == "repeat" || keyword == "for";
+    if (opens && open_.size() >= kMaxProtocolNesting)
+      return Status::Error("'" + keyword + "' blocks nested deeper than " + std::to_string(kMaxProtocolNesting) +
+                           " levels");
     current().push_back(std::move(node));
-    if (keyword == "repeat" || keyword == "for") open_.push_back(&current().back());
+    if (opens) open_.push_back(&current().back());
     return Status::Ok();
   }
 
@@ -193,6 +197,16 @@ class Expander {
   }
 
   Result<std::string> substitute(std::string_view word) const {
+    Result<std::string> out = substitute_unbounded(word);
+    if (!out.ok()) return out;
+    if (out.value().size() > kMaxProtocolWordBytes)
+      return Status::Error("a word is longer than " + std::to_string(kMaxProtocolWordBytes) +
+                           " bytes after substitution");
+    return out;
+  }
+
+  // Stops copying once the word is past the limit, so that the caller can refuse it.
+  Result<std::string> substitute_unbounded(std::string_view word) const {
     std::string out;
     for (size_t i = 0; i < word.size(); ++i) {
       if (word[i] != '$') {
@@ -221,6 +235,7 @@ class Expander {
       const std::string* value = lookup(name);
       if (value == nullptr) return Status::Error("undefined variable '$" + std::string(name) + "'");
       out += *value;
+      if (out.size() > kMaxProtocolWordBytes) break;
     }
     return out;
   }
@@ -242,12 +257,31 @@ class Expander {
     return out;
   }
 
+  // Counts `work` and `bytes` against the expansion's limits.
+  Status charge(const ProtocolNode& node, size_t work, size_t bytes) {
+    work_ += work;
+    bytes_ += bytes;
+    if (work_ > kMaxProtocolWork)
+      return fail(node, "the protocol's expansion takes more than " + std::to_string(kMaxProtocolWork) +
+                            " statements, passes and list items");
+    if (bytes_ > kMaxProtocolBytes)
+      return fail(node, "the protocol expands to more than " + std::to_string(kMaxProtocolBytes) + " bytes");
+    return Status::Ok();
+  }
+
+  static size_t bytes_of(const Words& words) {
+    size_t bytes = 0;
+    for (const std::string& word : words) bytes += word.size();
+    return bytes;
+  }
+
   Status add_step(const ProtocolNode& node, Words words) {
     if (protocol_.steps.size() >= kMaxProtocolSteps)
       return fail(node, "the protocol expands to more than " + std::to_string(kMaxProtocolSteps) + " steps");
     ProtocolStep step;
     step.line = node.line;
     for (const std::string& word : words) step.text += (step.text.empty() ? "" : " ") + quote_word(word);
+    if (Status s = charge(node, 0, step.text.size() + bytes_of(words)); !s) return s;
     step.words = std::move(words);
     protocol_.steps.push_back(std::move(step));
     return Status::Ok();
@@ -269,6 +303,7 @@ class Expander {
 
   Status expand_node(const ProtocolNode& node) {
     using Kind = ProtocolNode::Kind;
+    if (Status s = charge(node, 1, 0); !s) return s;
     Result<Words> args = substitute_all(node.args);
     if (!args.ok()) return fail(node, args.status().message());
     switch (node.kind) {
@@ -289,10 +324,12 @@ class Expander {
           std::optional<uint64_t> times;
           if (star != std::string::npos && star > 0) times = parse_count(std::string_view(item).substr(star + 1), kMaxCount);
           if (!times) {
+            if (Status s = charge(node, 1, item.size()); !s) return s;
             items.push_back(item);
             continue;
           }
           if (*times == 0) return fail(node, "list " + name + ": '" + item + "' repeats an item 0 times");
+          if (Status s = charge(node, *times, *times * star); !s) return s;
           items.insert(items.end(), *times, item.substr(0, star));
         }
         lists_[name] = std::move(items);
@@ -310,6 +347,7 @@ class Expander {
         if (!times)
           return fail(node, "repeat: '" + args.value()[0] + "' is not a whole number 0.." + std::to_string(kMaxCount));
         for (uint64_t i = 1; i <= *times; ++i) {
+          if (Status s = charge(node, 1, 0); !s) return s;
           scopes_.emplace_back();
           if (args.value().size() == 3) scopes_.back()[args.value()[2]] = std::to_string(i);
           const Status s = expand_nodes(node.body);
@@ -327,6 +365,7 @@ class Expander {
           return fail(node, "for: list '" + args.value().back() + "' has " + std::to_string(items.size()) +
                                 " items, not a multiple of the " + std::to_string(per_pass) + " variables");
         for (size_t at = 0; at < items.size(); at += per_pass) {
+          if (Status s = charge(node, 1, 0); !s) return s;
           scopes_.emplace_back();
           for (size_t v = 0; v < per_pass; ++v) scopes_.back()[node.args[v]] = items[at + v];
           const Status s = expand_nodes(node.body);
@@ -340,6 +379,7 @@ class Expander {
         for (const Words& command : node.commands) {
           Result<Words> words = substitute_all(command);
           if (!words.ok()) return fail(node, words.status().message());
+          if (Status s = charge(node, 1, bytes_of(words.value())); !s) return s;
           commands.push_back(std::move(words.value()));
         }
         conditions_[args.value()[0]] = std::move(commands);
@@ -364,6 +404,8 @@ class Expander {
   std::map<std::string, std::vector<std::string>, std::less<>> lists_;
   std::map<std::string, std::vector<Words>, std::less<>> conditions_;
   std::vector<Scope> scopes_;
+  size_t work_ = 0;   ///< counted by charge()
+  size_t bytes_ = 0;  ///< counted by charge()
 };
 
 }  // namespace

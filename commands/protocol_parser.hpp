@@ -57,7 +57,8 @@ struct ProtocolSource {
 
 /// Parses the text of a protocol file. Errors are `path:line: message`: a tokenizer
 /// error, an unknown or malformed statement (`repeat: expected N [as VAR]`), a header
-/// statement after the steps, a stray `end`, a block without `end` (at the block's line).
+/// statement after the steps, a stray `end`, a block without `end` (at the block's line),
+/// blocks nested deeper than kMaxProtocolNesting.
 Result<ProtocolSource> parse_protocol(std::string_view text, std::string_view path);
 
 /// One console command of the expanded protocol.
@@ -80,10 +81,21 @@ struct Protocol {
 
 /// Most steps an expansion may produce (a guard against runaway repeats).
 inline constexpr size_t kMaxProtocolSteps = 1'000'000;
+/// Most work an expansion may do: statements evaluated, block passes and list items
+/// made (a guard against nested repeats that produce no steps).
+inline constexpr size_t kMaxProtocolWork = 10'000'000;
+/// Most bytes of words an expansion may produce (steps, list items, conditions).
+inline constexpr size_t kMaxProtocolBytes = 64 * 1024 * 1024;
+/// Longest word after `$VAR` substitution, bytes (a console line's limit).
+inline constexpr size_t kMaxProtocolWordBytes = kDefaultMaxLineBytes;
+/// Deepest nesting of `repeat` and `for` blocks.
+inline constexpr size_t kMaxProtocolNesting = 32;
 
 /// Expands a parsed file with an RNG seeded by its `seed` statement, else
 /// `default_seed`. Errors are `path:line: message`: an undefined list, condition or
-/// variable, a list whose length is not a multiple of a `for`'s variables, a bad count.
+/// variable, a list whose length is not a multiple of a `for`'s variables, a bad count,
+/// more than kMaxProtocolSteps steps, kMaxProtocolWork work or kMaxProtocolBytes bytes,
+/// a word longer than kMaxProtocolWordBytes after substitution.
 Result<Protocol> expand_protocol(const ProtocolSource& source, uint64_t default_seed);
 
 /// parse_protocol, then expand_protocol.

@@ -162,7 +162,14 @@ std::atomic<Context*> g_context{nullptr};
 constexpr auto kProtocolStopGrace = std::chrono::seconds(2);
 constexpr auto kProtocolStopPoll = std::chrono::milliseconds(20);
 
+// The signal stop_now() is ending the program with (0: none). Set before the loop
+// stops, so that a console whose command fails because the loop stopped waits for the
+// exit code of the signal instead of returning its own.
+std::atomic<int> g_stopping_signal{0};
+constexpr auto kStoppingPoll = std::chrono::milliseconds(50);
+
 [[noreturn]] void stop_now(int signal_number) {
+  g_stopping_signal.store(signal_number);
   if (ControlLoop* loop = g_loop.load()) loop->stop();
   if (TelemetryWriter* writer = g_writer.load()) writer->stop();
   std::cerr << "exoctl: " << (signal_number == SIGINT ? "interrupted" : "terminated") << "; loop stopped\n";
@@ -317,6 +324,8 @@ int run_console(const Options& options) {
     StreamLineSource source(std::cin, "stdin");
     code = run_session(source, registry, command_context, session_options);
   }
+  // stop_now() owns the loop, the streams and the exit code from here on.
+  while (g_stopping_signal.load() != 0) std::this_thread::sleep_for(kStoppingPoll);
   context.finish();
   g_context = nullptr;
   g_loop = nullptr;

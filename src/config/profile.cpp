@@ -7,6 +7,7 @@
 #include <charconv>
 #include <filesystem>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -19,6 +20,32 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kSchema = "exoctl-profile/1";
+
+/// Most bytes of a value from the file quoted in a message.
+constexpr size_t kMaxQuotedBytes = 64;
+
+/// `text` for a one-line message: bytes outside printable ASCII as <XX>, cut after
+/// `max_bytes` bytes with "...".
+std::string printable(std::string_view text, size_t max_bytes = kMaxQuotedBytes) {
+  std::string out;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (i == max_bytes) return out + "...";
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte >= 0x20 && byte < 0x7F) {
+      out += text[i];
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "<%02X>", byte);
+      out += hex;
+    }
+  }
+  return out;
+}
+
+std::string key_text(std::string_view key) { return printable(key, kMaxProfileKeyBytes); }
+
+/// A message of the JSON library (which quotes the text it stopped at) for one line.
+std::string printable_message(std::string_view message) { return printable(message, message.size()); }
 
 Status error_at(const std::string& path, const std::string& message) {
   return Status::Error(path + ": " + message);
@@ -53,7 +80,7 @@ Status parse_param(const json& node, const std::string& path, ProfileParam* para
   if (!node.is_object()) return error_at(path, "expected an object {value, unit, min, max, doc}");
   bool seen[5] = {};
   for (const auto& [member, value] : node.items()) {
-    const std::string where = path + "." + member;
+    const std::string where = path + "." + key_text(member);
     Status s;
     if (member == "value") { s = read_number(value, where, &param->value); seen[0] = true; }
     else if (member == "min") { s = read_number(value, where, &param->min); seen[1] = true; }
@@ -79,7 +106,7 @@ Status parse_table(const json& node, const std::string& path, ProfileTable* tabl
   if (!node.is_object()) return error_at(path, "expected an object {x_unit, y_unit, doc, x, y}");
   bool seen[5] = {};
   for (const auto& [member, value] : node.items()) {
-    const std::string where = path + "." + member;
+    const std::string where = path + "." + key_text(member);
     Status s;
     if (member == "x_unit") { s = read_string(value, where, &table->x_unit); seen[0] = true; }
     else if (member == "y_unit") { s = read_string(value, where, &table->y_unit); seen[1] = true; }
@@ -159,6 +186,9 @@ std::string Profile::to_json(int indent) const {
 }
 
 Result<Profile> parse_profile(std::string_view text, const std::string& source) {
+  if (text.size() > kMaxProfileBytes)
+    return Status::Error(source + ": " + std::to_string(text.size()) + " bytes, larger than the limit of " +
+                         std::to_string(kMaxProfileBytes));
   json root;
   // The format is 4 levels deep; deeper input is refused before it is built. Each
   // object's keys are tracked so that a repeated key is refused, not silently overwritten.
@@ -175,8 +205,12 @@ Result<Profile> parse_profile(std::string_view text, const std::string& source) 
       if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
       if (event == json::parse_event_t::key && !keys.empty()) {
         const std::string key = parsed.get<std::string>();
+        if (key.size() > kMaxProfileKeyBytes) {
+          problem = "key \"" + printable(key) + "\" is longer than " + std::to_string(kMaxProfileKeyBytes) + " bytes";
+          throw json::other_error::create(0, problem, nullptr);
+        }
         if (std::find(keys.back().begin(), keys.back().end(), key) != keys.back().end()) {
-          problem = "key \"" + key + "\" appears twice in one object";
+          problem = "key \"" + printable(key) + "\" appears twice in one object";
           throw json::other_error::create(0, problem, nullptr);
         }
         keys.back().push_back(key);
@@ -186,11 +220,11 @@ Result<Profile> parse_profile(std::string_view text, const std::string& source) 
   } catch (const json::parse_error& e) {
     const char* what = std::strchr(e.what(), ']');
     return Status::Error(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " +
-                         std::string(what ? what + 2 : e.what()));
+                         printable_message(what ? what + 2 : e.what()));
   } catch (const json::exception& e) {
     if (!problem.empty()) return Status::Error(source + ": " + problem);
     const char* what = std::strchr(e.what(), ']');
-    return Status::Error(source + ": " + std::string(what ? what + 2 : e.what()));
+    return Status::Error(source + ": " + printable_message(what ? what + 2 : e.what()));
   }
   if (!root.is_object()) return Status::Error(source + ": expected a JSON object");
   Profile profile;
@@ -200,18 +234,20 @@ Result<Profile> parse_profile(std::string_view text, const std::string& source) 
     if (member == "schema") {
       std::string schema;
       if (Status s = read_string(node, source + ": schema", &schema); !s) return s;
-      if (schema != kSchema) return Status::Error(source + ": schema: expected \"" + kSchema + "\", got \"" + schema + "\"");
+      if (schema != kSchema)
+        return Status::Error(source + ": schema: expected \"" + kSchema + "\", got \"" + printable(schema) + "\"");
       has_schema = true;
     } else if (member == "device") {
       if (Status s = read_string(node, source + ": device", &profile.device); !s) return s;
       if (profile.device != "hpulse" && profile.device != "flexos" && profile.device != "tasks")
-        return Status::Error(source + ": device: unknown device '" + profile.device + "' (hpulse, flexos or tasks)");
+        return Status::Error(source + ": device: unknown device '" + printable(profile.device) +
+                             "' (hpulse, flexos or tasks)");
       has_device = true;
     } else if (member == "params") {
       if (!node.is_object()) return Status::Error(source + ": params: expected an object");
       for (const auto& [key, value] : node.items()) {
         ProfileParam param;
-        if (Status s = parse_param(value, source + ": params." + key, &param); !s) return s;
+        if (Status s = parse_param(value, source + ": params." + key_text(key), &param); !s) return s;
         profile.params.emplace(key, std::move(param));
       }
       has_params = true;
@@ -219,18 +255,18 @@ Result<Profile> parse_profile(std::string_view text, const std::string& source) 
       if (!node.is_object()) return Status::Error(source + ": tables: expected an object");
       for (const auto& [key, value] : node.items()) {
         ProfileTable table;
-        if (Status s = parse_table(value, source + ": tables." + key, &table); !s) return s;
+        if (Status s = parse_table(value, source + ": tables." + key_text(key), &table); !s) return s;
         profile.tables.emplace(key, std::move(table));
       }
     } else if (member == "calibration") {
       if (!node.is_object()) return Status::Error(source + ": calibration: expected an object");
       for (const auto& [name, value] : node.items()) {
         double number = 0;
-        if (Status s = read_number(value, source + ": calibration." + name, &number); !s) return s;
+        if (Status s = read_number(value, source + ": calibration." + key_text(name), &number); !s) return s;
         profile.calibration.emplace(name, number);
       }
     } else {
-      return Status::Error(source + ": " + member +
+      return Status::Error(source + ": " + key_text(member) +
                            ": unknown member (expected schema, device, params, tables, calibration)");
     }
   }
@@ -246,6 +282,10 @@ Result<Profile> load_profile(const std::string& path) {
     return Status::Error(path + ": not a regular file");
   std::ifstream file(path, std::ios::binary);
   if (!file) return Status::Error(path + ": cannot open: " + std::strerror(errno));
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxProfileBytes)
+    return Status::Error(path + ": " + std::to_string(size) + " bytes, larger than the limit of " +
+                         std::to_string(kMaxProfileBytes));
   std::ostringstream text;
   text << file.rdbuf();
   if (file.bad()) return Status::Error(path + ": read error");

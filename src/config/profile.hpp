@@ -66,12 +66,21 @@ struct Profile {
   std::string to_json(int indent = 2) const;
 };
 
+/// Largest profile text accepted, bytes (the shipped ones are a few tens of KiB).
+inline constexpr size_t kMaxProfileBytes = 4 * 1024 * 1024;
+/// Longest member name (parameter key, table key, calibration name) accepted, bytes.
+inline constexpr size_t kMaxProfileKeyBytes = 256;
+
 /// Parses profile text; `source` names it in messages (`source: params.x.min: ...`).
 /// Refuses unknown members, wrong types, non-finite numbers, min > max, values out of
-/// range, tables with unequal or non-increasing columns.
+/// range, tables with unequal or non-increasing columns, text longer than
+/// kMaxProfileBytes, keys longer than kMaxProfileKeyBytes, nesting deeper than 8.
+/// Bytes of the text quoted in messages are cut short and shown as `<XX>` when they
+/// are not printable ASCII.
 Result<Profile> parse_profile(std::string_view text, const std::string& source);
 
-/// Reads and parses a profile file. A missing file gives "PATH: cannot open: ...".
+/// Reads and parses a profile file. A missing file gives "PATH: cannot open: ...";
+/// a file larger than kMaxProfileBytes is refused before it is read.
 Result<Profile> load_profile(const std::string& path);
 
 /// Linear interpolation in a table (clamped at the ends). Real-time safe.

@@ -150,6 +150,55 @@ TEST(ProtocolParser, BadFilesFailWithFileLineAndMessage) {
   }
 }
 
+std::string repeated(const std::string& text, int times) {
+  std::string out;
+  for (int i = 0; i < times; ++i) out += text;
+  return out;
+}
+
+TEST(ProtocolParser, HostileFilesFailWithFileLineAndBoundedWork) {
+  struct Case {
+    std::string name;
+    std::string text;
+    std::string error;
+  };
+  const Case cases[] = {
+      {"a 10 MB line", "mark a\n" + std::string(10 * 1024 * 1024, 'x') + "\n",
+       "p.protocol:2: line is 10485760 bytes, longer than the limit of 4096"},
+      {"a NUL byte", std::string("mark a\nmark b\0c\n", 16), "p.protocol:2: NUL byte at byte 7"},
+      {"invalid UTF-8", "mark \xff\n", "p.protocol:1: invalid UTF-8 at byte 6"},
+      {"a huge repeat count", "repeat 99999999999999999999\nend\n",
+       "p.protocol:1: repeat: '99999999999999999999' is not a whole number 0..100000"},
+      {"a huge seed", "seed 1e999\n", "p.protocol:1: seed: '1e999' is not a whole number"},
+      {"blocks nested 10,000 deep", repeated("repeat 1\n", 10000) + repeated("end\n", 10000),
+       "p.protocol:33: 'repeat' blocks nested deeper than 32 levels"},
+      {"nested repeats without steps", "repeat 100000\nrepeat 100000\nlist a b\nend\nend\n",
+       "the protocol's expansion takes more than 10000000 statements"},
+      {"repeats past the step limit", "repeat 100000\nrepeat 100000\nstatus\nend\nend\n",
+       "p.protocol:3: the protocol expands to more than 1000000 steps"},
+      {"a word that grows on each pass",
+       "list w x\nrepeat 100\nfor v in w\nlist w " + repeated("$v", 1000) + "\nend\nend\n",
+       "p.protocol:4: a word is longer than 4096 bytes after substitution"},
+      {"steps too big in all", "list w " + std::string(4000, 'x') + "\nfor v in w\nrepeat 100000\nmark " +
+                                   repeated("$v ", 1000) + "\nend\nend\n",
+       "p.protocol:4: the protocol expands to more than 67108864 bytes"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Result<Protocol> protocol = load_protocol(c.text, "p.protocol", 1);
+    ASSERT_FALSE(protocol.ok());
+    EXPECT_TRUE(protocol.status().message().starts_with("p.protocol:")) << protocol.status().message();
+    EXPECT_NE(protocol.status().message().find(c.error), std::string::npos) << protocol.status().message();
+    EXPECT_EQ(protocol.status().message().find('\n'), std::string::npos);
+  }
+}
+
+TEST(ProtocolParser, BlocksNestedToTheLimitStillExpand) {
+  const std::string text = repeated("repeat 1\n", static_cast<int>(kMaxProtocolNesting)) + "mark deep\n" +
+                           repeated("end\n", static_cast<int>(kMaxProtocolNesting));
+  EXPECT_EQ(step_texts(expand_ok(text)), std::vector<std::string>{"mark deep"});
+}
+
 constexpr const char* kShuffled =
     "list t A B C D E F G H I J\nshuffle t\nfor x in t\nmark $x\nend\n";
 

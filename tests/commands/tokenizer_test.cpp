@@ -90,6 +90,25 @@ TEST(Tokenizer, AcceptsALineAtTheLimitAndRejectsOneByteMore) {
   EXPECT_EQ(too_long.status().message(), "line is 17 bytes, longer than the limit of 16");
 }
 
+TEST(Tokenizer, HostileLinesGiveOneLineErrorsOrPlainWords) {
+  const std::vector<ErrorCase> errors = {
+      {std::string(10 * 1024 * 1024, 'a'), "line is 10485760 bytes, longer than the limit of 4096"},
+      {std::string("level\0 3", 8), "NUL byte at byte 6"},
+      {std::string(4000, 'x') + "\xe2\x82", "invalid UTF-8 at byte 4001"},
+      {"wait \"" + std::string(4000, '[') + "\\z\"", "unknown escape '\\z' in double quotes at byte 4007"},
+  };
+  for (const ErrorCase& c : errors) {
+    SCOPED_TRACE(c.message);
+    const Result<std::vector<Words>> result = tokenize(c.line);
+    ASSERT_FALSE(result.ok());
+    EXPECT_EQ(result.status().message(), c.message);
+  }
+  // Numbers are words here; the commands' argument parsers judge them.
+  const Result<std::vector<Words>> numbers = tokenize("wait 1e999 99999999999999999999");
+  ASSERT_TRUE(numbers.ok());
+  EXPECT_EQ(numbers.value(), (std::vector<Words>{{"wait", "1e999", "99999999999999999999"}}));
+}
+
 TEST(Tokenizer, DefaultLimitIsTheDocumentedOne) {
   EXPECT_TRUE(tokenize(std::string(kDefaultMaxLineBytes, 'a')).ok());
   EXPECT_FALSE(tokenize(std::string(kDefaultMaxLineBytes + 1, 'a')).ok());

@@ -89,6 +89,74 @@ TEST(ParseProfile, RefusesBadInputNamingWhereItIs) {
   EXPECT_TRUE(good.ok()) << good.status().message();
 }
 
+TEST(ParseProfile, HostileTextGivesOneLineErrorsOrIsAccepted) {
+  const auto param = [](const std::string& value) {
+    return profile_text(R"("k.x": {"value": )" + value + R"(, "unit": "s", "min": 0, "max": 2, "doc": "d"})");
+  };
+  const struct {
+    const char* name;
+    std::string text;
+    std::string message;  // the whole message; empty when the text is accepted
+  } cases[] = {
+      {"a 10 MB line", profile_text("", R"(, "x": ")" + std::string(10 * 1024 * 1024, 'x') + "\""),
+       "p.json: 10485833 bytes, larger than the limit of 4194304"},
+      {"a NUL byte", std::string("{\"schema\": \"a\0\"}", 16),
+       "p.json: invalid JSON at byte 14: parse error at line 1, column 14: syntax error while parsing "
+       "value - invalid string: control "
+       "character U+0000 (NUL) must be escaped to \\u0000; last read: '\"a<U+0000>'"},
+      {"invalid UTF-8", "{\"schema\": \"\xff\"}",
+       "p.json: invalid JSON at byte 13: parse error at line 1, column 13: syntax error while parsing "
+       "value - invalid string: ill-formed UTF-8 byte; last read: '\"<FF>'"},
+      {"a long wrong schema", R"({"schema": ")" + std::string(1000, 's') + R"(", "device": "hpulse", "params": {}})",
+       "p.json: schema: expected \"exoctl-profile/1\", got \"" + std::string(64, 's') + "...\""},
+      {"a key longer than the limit", profile_text("\"" + std::string(300, 'k') + "\": 1"),
+       "p.json: key \"" + std::string(64, 'k') + "...\" is longer than 256 bytes"},
+      {"a control character in a key", profile_text(R"("k\nx": 3)"),
+       "p.json: params.k<0A>x: expected an object {value, unit, min, max, doc}"},
+      {"arrays nested 10,000 deep", std::string(10000, '[') + std::string(10000, ']'),
+       "p.json: nested deeper than 8 levels"},
+      {"objects nested 10,000 deep", profile_text("", R"(, "x": )" + [] {
+         std::string deep;
+         for (int i = 0; i < 10000; ++i) deep += "{\"a\":";
+         return deep + "1" + std::string(10000, '}');
+       }()),
+       "p.json: nested deeper than 8 levels"},
+      {"1e999", param("1e999"), "p.json: number overflow parsing '1e999'"},
+      {"a huge integer", param("99999999999999999999"),
+       "p.json: params.k.x.value: 1e+20 is outside [0, 2]"},
+      {"a huge negative integer", param("-99999999999999999999"),
+       "p.json: params.k.x.value: -1e+20 is outside [0, 2]"},
+      {"a long fraction", param("1." + std::string(5000, '0') + "1"), ""},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const Result<Profile> profile = parse_profile(c.text, "p.json");
+    if (c.message.empty()) {
+      EXPECT_TRUE(profile.ok()) << profile.status().message();
+      continue;
+    }
+    ASSERT_FALSE(profile.ok());
+    EXPECT_EQ(profile.status().message(), c.message);
+  }
+}
+
+TEST(LoadProfile, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+  const std::string path = std::string(EXO_BINARY_DIR) + "/profile_test_big.json";
+  {
+    FILE* file = std::fopen(path.c_str(), "w");
+    ASSERT_NE(file, nullptr);
+    const std::string spaces(kMaxProfileBytes + 1, ' ');
+    std::fwrite(spaces.data(), 1, spaces.size(), file);
+    std::fclose(file);
+  }
+  const Result<Profile> profile = load_profile(path);
+  std::remove(path.c_str());
+  ASSERT_FALSE(profile.ok());
+  EXPECT_EQ(profile.status().message(),
+            path + ": " + std::to_string(kMaxProfileBytes + 1) + " bytes, larger than the limit of " +
+                std::to_string(kMaxProfileBytes));
+}
+
 TEST(ParseProfile, TablesAreOptional) {
   const Result<Profile> profile = parse_profile(profile_text(kWindow), "p.json");
   ASSERT_TRUE(profile.ok()) << profile.status().message();

@@ -42,9 +42,10 @@ TEST(SinksE2e, ABrokenPipeOnStdoutClosesTheStreamAndTheSessionGoesOn) {
   const RunResult run = run_in_dir(dir, "sh -c " + shell_quote(pipeline), {});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(read_file(dir / "code.txt"), "0\n") << run.err;
-  EXPECT_NE(run.err.find("telemetry: stream #1 closed: stdout: broken pipe"), std::string::npos) << run.err;
-  // Once, not at every later write.
-  EXPECT_EQ(run.err.find("broken pipe"), run.err.rfind("broken pipe")) << run.err;
+  const std::string report = "telemetry: stream #1 closed: stdout: broken pipe";
+  EXPECT_NE(run.err.find(report), std::string::npos) << run.err;
+  // Once, not at every later write ('status' shows the failed stream too).
+  EXPECT_EQ(run.err.find("closed:"), run.err.rfind("closed:")) << run.err;
 }
 
 TEST(SinksE2e, AFullDiskClosesTheFileStreamReportsItAndTheOtherStreamGoesOn) {
@@ -57,7 +58,7 @@ TEST(SinksE2e, AFullDiskClosesTheFileStreamReportsItAndTheOtherStreamGoesOn) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string reason = "/dev/full: write failed: No space left on device";
   EXPECT_NE(run.err.find("telemetry: stream #1 closed: " + reason), std::string::npos) << run.err;
-  EXPECT_EQ(run.err.find(reason), run.err.rfind(reason)) << "reported more than once: " << run.err;
+  EXPECT_EQ(run.err.find("closed:"), run.err.rfind("closed:")) << "reported more than once: " << run.err;
   const size_t listed = run.out.find("#1  file /dev/full");
   ASSERT_NE(listed, std::string::npos) << run.out;
   const std::string line = run.out.substr(listed, run.out.find('\n', listed) - listed);

@@ -293,6 +293,53 @@ TEST(ReadTrace, NdjsonErrorsGiveDataErrAndNameFileAndLine) {
   }
 }
 
+TEST(ReadTrace, HostileInputGivesOneLineErrorsOrIsAccepted) {
+  struct Case {
+    std::string name;
+    std::string text;
+    std::string message;  // after "FILE:"; empty when the trace is accepted
+  };
+  const std::string sample = R"({"type":"sample","t":0,"left":{"theta_deg":1}})";
+  const std::string nested = std::string(10000, '[') + std::string(10000, ']');
+  const Case cases[] = {
+      {"CSV 10 MB line", "t,theta_deg\n0," + std::string(10 * 1024 * 1024, '1') + "\n",
+       "2: line longer than 1048576 bytes"},
+      {"NDJSON 10 MB line", sample + "\n" + std::string(10 * 1024 * 1024, ' ') + "\n",
+       "2: line longer than 1048576 bytes"},
+      {"CSV NUL byte", std::string("t,theta_deg\n0,1\0\n", 17),
+       "2: column 'theta_deg': '1<00>' is not a number"},
+      {"NDJSON NUL byte", std::string("{\"type\":\"sample\",\0\"t\":0}\n", 25),
+       "1: invalid JSON at column 18: syntax error while parsing object key - unexpected end of "
+       "input; expected string literal"},  // the JSON library ends its input at a NUL
+      {"CSV invalid UTF-8", "t,theta_deg\xff\n0,1\n",
+       "1: unknown column 'theta_deg\xff' (known: t, theta_deg, theta_left_deg, theta_right_deg, "
+       "theta_dot_dps, theta_dot_left_dps, theta_dot_right_dps)"},
+      {"NDJSON invalid UTF-8", "{\"type\":\"sample\",\"t\":0,\"note\":\"\xc3\x28\"}\n",
+       "1: invalid JSON at column 33: syntax error while parsing value - invalid string: "
+       "ill-formed UTF-8 byte; last read: '\"<C3>('"},
+      {"NDJSON nested 10,000 deep",
+       R"({"type":"sample","t":0,"left":{"theta_deg":1},"x":)" + nested + "}\n", ""},
+      {"CSV huge integer t", "t,theta_deg\n99999999999999999999,1\n", ""},
+      {"CSV huge angle", "t,theta_deg\n0,99999999999999999999\n",
+       "2: column 'theta_deg': 1e+20 deg is outside -180..360"},
+      {"NDJSON huge integer t", R"({"type":"sample","t":99999999999999999999,"left":{"theta_deg":1}})", ""},
+      {"NDJSON 1e999 angle", R"({"type":"sample","t":0,"left":{"theta_deg":1e999}})",
+       "1: number overflow parsing '1e999'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = write_temp_file("hostile.txt", c.text);
+    const TraceResult read = read_trace(path);
+    if (c.message.empty()) {
+      EXPECT_TRUE(read.ok()) << read.error.message;
+      continue;
+    }
+    EXPECT_FALSE(read.ok());
+    EXPECT_EQ(read.error.exit_code, kExitDataErr);
+    EXPECT_EQ(read.error.message, path + ":" + c.message);
+  }
+}
+
 TEST(ReadTrace, NdjsonWithoutSamplesIsRefused) {
   const std::string path =
       write_temp_file("no_samples.ndjson", R"({"type":"event","t":0,"event":"mark","label":"a"}

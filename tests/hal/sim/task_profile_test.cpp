@@ -1,5 +1,6 @@
 // profiles/tasks.json: loading, and the one-line errors of a bad file.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -20,7 +21,8 @@ std::string shipped_text() {
 
 /// Writes `text` to a scratch file and loads it.
 Result<TaskLibrary> load_text(const std::string& text) {
-  const std::string path = ::testing::TempDir() + "tasks_profile_test.json";
+  // One file per test process: ctest runs the tests of this binary in parallel.
+  const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_tasks_profile_test.json";
   std::ofstream(path, std::ios::binary) << text;
   Result<TaskLibrary> library = load_task_library(path);
   std::remove(path.c_str());
