@@ -290,28 +290,36 @@ TEST(ProtocolE2e, RunInsideASessionGoesOnAfterwards) {
   EXPECT_EQ(seen, (std::vector<std::string>{"demo seed 1", "inside", "demo", "after"}));
 }
 
-TEST(ProtocolE2e, SigintDuringAProtocolStopsItAtASafeStateAndExits130) {
-  ScratchDir dir;
-  write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nmode fixed\nmark a\nwait 60\nmark never\n");
-  const pid_t pid = spawn_exoctl(dir, {"--no-rt", "--script", "p.protocol", "--record", "rec.ndjson"});
-  ASSERT_GT(pid, 0);
-  // Interrupt once the run has started (its first mark is in the recording); a guard
-  // of 20 s against a run that never gets there.
-  const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (read_file(dir / "rec.ndjson").find("\"mark\"") == std::string::npos &&
-         std::chrono::steady_clock::now() < guard)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  kill(pid, SIGINT);
-  EXPECT_EQ(wait_exoctl(pid), 130);
-  const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
-  ASSERT_FALSE(records.empty());
-  EXPECT_EQ(records.back()["type"], "end");
-  const std::vector<json> protocol = events_of(records, "protocol");
-  ASSERT_EQ(protocol.size(), 2u);
-  EXPECT_EQ(protocol[1]["state"], "interrupt");
-  EXPECT_EQ(protocol[1]["label"], "p.protocol:5: wait: interrupted (SIGINT)");
-  EXPECT_EQ(events_of(records, "mode").back()["mode"], "off");
-  EXPECT_TRUE(events_of(records, "mark").size() == 1u);
+TEST(ProtocolE2e, SigintOrSigtermDuringAProtocolStopsItAtASafeStateAndExits130Or143) {
+  struct Case {
+    int signal_number;
+    int exit_code;
+    const char* name;
+  } cases[] = {{SIGINT, 130, "SIGINT"}, {SIGTERM, 143, "SIGTERM"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ScratchDir dir;
+    write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nmode fixed\nmark a\nwait 60\nmark never\n");
+    const pid_t pid = spawn_exoctl(dir, {"--no-rt", "--script", "p.protocol", "--record", "rec.ndjson"});
+    ASSERT_GT(pid, 0);
+    // Interrupt once the run has started (its first mark is in the recording); a guard
+    // of 20 s against a run that never gets there.
+    const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (read_file(dir / "rec.ndjson").find("\"mark\"") == std::string::npos &&
+           std::chrono::steady_clock::now() < guard)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    kill(pid, c.signal_number);
+    EXPECT_EQ(wait_exoctl(pid), c.exit_code);
+    const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
+    ASSERT_FALSE(records.empty());
+    EXPECT_EQ(records.back()["type"], "end");
+    const std::vector<json> protocol = events_of(records, "protocol");
+    ASSERT_EQ(protocol.size(), 2u);
+    EXPECT_EQ(protocol[1]["state"], "interrupt");
+    EXPECT_EQ(protocol[1]["label"], std::string("p.protocol:5: wait: interrupted (") + c.name + ")");
+    EXPECT_EQ(events_of(records, "mode").back()["mode"], "off");
+    EXPECT_TRUE(events_of(records, "mark").size() == 1u);
+  }
 }
 
 }  // namespace

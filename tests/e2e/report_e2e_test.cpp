@@ -104,9 +104,6 @@ TEST(ReportE2e, RealRunWithTrialsGivesEffortChangeAgainstNoExo) {
       "wait 1; telemetry stop";
   const RunResult session = run_exoctl(
       dir, {"--fast", "--profile", std::string(EXO_SOURCE_DIR) + "/profiles/hpulse.json", "-c", commands});
-  if (session.exit_code != 0 && session.err.find("unknown command") != std::string::npos) {
-    GTEST_SKIP() << "the console has no trial commands yet: " << session.err;
-  }
   ASSERT_EQ(session.exit_code, 0) << session.err;
   const RunResult run = run_exoctl(dir, {"report", "rec.ndjson", "--json"});
   ASSERT_EQ(run.exit_code, 0) << run.err;

@@ -129,31 +129,5 @@ TEST(SinksE2e, SigintOrSigtermMidRecordingClosesTheFileWithItsEndRecord) {
   }
 }
 
-TEST(SinksE2e, SigtermDuringAProtocolStopsItAtASafeStateAndExits143) {
-  ScratchDir dir;
-  write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nmode fixed\nmark a\nwait 60\nmark never\n");
-  const pid_t pid = spawn_exoctl(dir, {"--no-rt", "--script", "p.protocol", "--record", "rec.ndjson"});
-  ASSERT_GT(pid, 0);
-  const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (read_file(dir / "rec.ndjson").find("\"mark\"") == std::string::npos &&
-         std::chrono::steady_clock::now() < guard)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  kill(pid, SIGTERM);
-  EXPECT_EQ(wait_exoctl(pid), 143);
-  const std::vector<json> records = complete_lines(read_file(dir / "rec.ndjson"));
-  ASSERT_FALSE(records.empty());
-  EXPECT_EQ(records.back()["type"], "end");
-  std::vector<json> protocol;
-  std::vector<json> modes;
-  for (const json& event : of_type(records, "event")) {
-    if (event.value("event", "") == "protocol") protocol.push_back(event);
-    if (event.value("event", "") == "mode") modes.push_back(event);
-  }
-  ASSERT_EQ(protocol.size(), 2u);
-  EXPECT_EQ(protocol[1]["state"], "interrupt");
-  ASSERT_FALSE(modes.empty());
-  EXPECT_EQ(modes.back()["mode"], "off");
-}
-
 }  // namespace
 }  // namespace exo::testing
