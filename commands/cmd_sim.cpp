@@ -89,7 +89,7 @@ Status sim_trace(Context& c, std::span<const std::string_view> args) {
   command.arms = arms.value();
   command.trace = trace.get();
   if (Status s = c.send(command); !s) return s.prefixed("sim trace");
-  c.keep_trace(std::move(trace), c.stamp());
+  c.keep_trace(std::move(trace), c.stamp(), command.arms.left && command.arms.right);
   return Status::Ok();
 }
 

@@ -75,14 +75,13 @@ void Context::finish() {
   writer_.stop();
 }
 
-void Context::keep_trace(std::unique_ptr<Trace> trace, uint64_t apply_tick) {
-  traces_.push_back({apply_tick, std::move(trace)});
-  // A trace is unreachable once a later trace command has been applied: the loop has
-  // completed a tick at or after the later command's stamp.
+void Context::keep_trace(std::unique_ptr<Trace> trace, uint64_t apply_tick, bool covers_all) {
+  traces_.push_back({apply_tick, covers_all, std::move(trace)});
+  // The loop has applied a command stamped T once it has completed tick T.
   const uint64_t completed = loop_.completed();
   size_t first_needed = 0;
   for (size_t i = 1; i < traces_.size(); ++i)
-    if (traces_[i].apply_tick < completed) first_needed = i;
+    if (traces_[i].covers_all && traces_[i].apply_tick < completed) first_needed = i;
   traces_.erase(traces_.begin(), traces_.begin() + static_cast<std::ptrdiff_t>(first_needed));
 }
 

@@ -79,9 +79,11 @@ class Context {
   Mode mode = Mode::kOff;
   /// Flexos: the motors as commanded (enable / disable).
   bool enabled = false;
-  /// Keeps a trace the loop will read from `apply_tick` on, and frees the traces no
-  /// command can read any more (those followed by a later trace the loop has reached).
-  void keep_trace(std::unique_ptr<Trace> trace, uint64_t apply_tick);
+  /// Keeps a trace the loop will read from `apply_tick` on, and frees the traces
+  /// nothing can read any more: those before a later trace that drives both arms
+  /// (`covers_all`: the simulator then lets go of every earlier trace, the trunk
+  /// included) and that the loop has applied. A trace for one arm frees nothing.
+  void keep_trace(std::unique_ptr<Trace> trace, uint64_t apply_tick, bool covers_all);
   /// Traces kept (`sim trace`, `sim task`), oldest first.
   size_t traces_kept() const { return traces_.size(); }
   /// True while a telemetry stream writes to stdout: command output then goes to stderr.
@@ -148,6 +150,7 @@ class Context {
   uint64_t seed_;
   struct KeptTrace {
     uint64_t apply_tick = 0;
+    bool covers_all = false;
     std::unique_ptr<Trace> trace;
   };
   std::vector<KeptTrace> traces_;

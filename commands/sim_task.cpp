@@ -46,7 +46,7 @@ Status start_sim_task(Context& c, const SimTaskRequest& request) {
   command.arms = ArmMask::both();
   command.trace = trace.get();
   if (Status s = c.send(command); !s) return s.prefixed(what);
-  c.keep_trace(std::move(trace), c.stamp());
+  c.keep_trace(std::move(trace), c.stamp(), /*covers_all=*/true);
   ++c.tasks_started;
   return Status::Ok();
 }

@@ -1,6 +1,9 @@
 // `sim task`, `sim load` and `sim worn`: what they queue, and the input they refuse (state
 // unchanged).
 #include <gtest/gtest.h>
+#include <cstdio>
+#include <unistd.h>
+#include <fstream>
 
 #include <string>
 #include <vector>
@@ -86,6 +89,23 @@ struct Console {
   CommandContext ctx;
   std::ostringstream out;
 };
+
+TEST(SimTask, AOneArmTraceFreesNothingAndATaskForBothArmsFreesTheTracesBeforeIt) {
+  Console console;
+  const std::string csv = ::testing::TempDir() + std::to_string(::getpid()) + "_one_arm.csv";
+  std::ofstream(csv) << "t,theta_left_deg\n0,10\n1,20\n";
+  ASSERT_TRUE(console.run({"sim", "task", "A", "--seconds", "2"}).ok());
+  ASSERT_TRUE(console.context.wait(0.5).ok());
+  // The right arm still plays the task: its trace must stay.
+  ASSERT_TRUE(console.run({"sim", "trace", csv, "left"}).ok());
+  ASSERT_TRUE(console.context.wait(0.5).ok());
+  ASSERT_TRUE(console.run({"sim", "task", "B", "--seconds", "2"}).ok());
+  EXPECT_EQ(console.context.traces_kept(), 3u) << "the new task is not applied yet";
+  ASSERT_TRUE(console.context.wait(0.5).ok());
+  ASSERT_TRUE(console.run({"sim", "task", "C", "--seconds", "2"}).ok());
+  EXPECT_EQ(console.context.traces_kept(), 2u) << "B drove both arms and is applied: A and the CSV are free";
+  std::remove(csv.c_str());
+}
 
 TEST(SimTask, QueuesATraceForBothArmsAndCountsTheTask) {
   Console console;

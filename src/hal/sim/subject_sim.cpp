@@ -160,6 +160,11 @@ void apply_trunk_command(const LoopCommand& command, double t_s, SubjectSim* tru
   } else if (command.kind == CommandKind::kSimTrace && command.trace != nullptr && command.trace->size() != 0 &&
              command.trace->trunk_deg.size() == command.trace->size()) {
     trunk->trace_trunk(t_s, *command.trace);
+  } else if (command.kind == CommandKind::kSimTrace && trunk->follows_trace()) {
+    // A new trace without a trunk column: the trunk keeps its present inclination
+    // rather than go on reading the earlier trace, which the console frees once this
+    // one is in force.
+    trunk->hold(t_s, trunk->angle_deg(t_s));
   }
 }
 

@@ -38,6 +38,9 @@ class SubjectSim {
   /// From t_s on: the trace's `trunk_deg` column (not empty) as the angle, the
   /// subject's trunk inclination (no elbow or load columns). Real-time safe.
   void trace_trunk(double t_s, const Trace& trace) noexcept;
+  /// True while the trajectory is a trace (it points into the console's trace).
+  /// Real-time safe.
+  bool follows_trace() const noexcept { return trajectory_.kind == Kind::kTrace; }
   /// The load carried while no playing trace has a load column, kg. Real-time safe.
   void set_load(double load_kg) noexcept { commanded_load_kg_ = load_kg; }
   /// The angle at t_s ≥ the last change, deg. Real-time safe.

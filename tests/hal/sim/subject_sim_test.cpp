@@ -171,6 +171,28 @@ TEST(SubjectSim, TrunkCommandsHoldOrFollowTheTracesTrunkColumn) {
   EXPECT_EQ(trunk.angle_deg(6.0), 10.0);
 }
 
+TEST(SubjectSim, ATraceWithoutATrunkColumnMakesATrunkThatFollowedATraceHoldWhereItIs) {
+  // The console frees the earlier trace once a later one for both arms is in force:
+  // the trunk must not go on reading it.
+  const Trace bending = columns_trace();
+  SubjectSim trunk;
+  trunk.set_transition(0.0);
+  trunk.reset(0.0);
+  LoopCommand command;
+  command.kind = CommandKind::kSimTrace;
+  command.trace = &bending;
+  apply_trunk_command(command, 1.0, &trunk);
+  ASSERT_TRUE(trunk.follows_trace());
+  const double at_switch_deg = trunk.angle_deg(2.5);
+  Trace arms_only = columns_trace();
+  arms_only.trunk_deg.clear();
+  command.trace = &arms_only;
+  apply_trunk_command(command, 2.5, &trunk);
+  EXPECT_FALSE(trunk.follows_trace());
+  EXPECT_EQ(trunk.angle_deg(2.5), at_switch_deg);
+  EXPECT_EQ(trunk.angle_deg(9.0), at_switch_deg);
+}
+
 TEST(SubjectSim, LoadCommandsSetTheLoadOfTheArmsInTheMask) {
   std::array<SubjectSim, kArmCount> subjects{};
   LoopCommand command;
