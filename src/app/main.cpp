@@ -104,14 +104,18 @@ std::string wall_time_utc() {
   return text;
 }
 
+/// kExitOk when `path` exists; otherwise one line and kExitNoInput (66).
+int require_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::exists(path, ec)) return kExitOk;
+  std::cerr << "exoctl: " << path << ": cannot open: No such file or directory\n";
+  return kExitNoInput;
+}
+
 /// Loads the profile for a device; exits 66 (missing) or 78 (bad) with one line.
 int load_device_profile(const Options& options, Profile* profile) {
   const std::string path = options.profile.empty() ? default_profile_path(options.device) : options.profile;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    std::cerr << "exoctl: " << path << ": cannot open: No such file or directory\n";
-    return kExitNoInput;
-  }
+  if (int code = require_file(path); code != kExitOk) return code;
   Result<Profile> loaded = load_profile(path);
   if (!loaded.ok()) {
     std::cerr << "exoctl: " << loaded.status().message() << "\n";
@@ -131,11 +135,7 @@ int load_device_profile(const Options& options, Profile* profile) {
 int load_tasks(const Options& options, const Profile& profile, std::optional<TaskLibrary>* tasks) {
   const std::string path =
       options.tasks.empty() ? (fs::path(profile.source).parent_path() / "tasks.json").string() : options.tasks;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    std::cerr << "exoctl: " << path << ": cannot open: No such file or directory\n";
-    return kExitNoInput;
-  }
+  if (int code = require_file(path); code != kExitOk) return code;
   Result<TaskLibrary> loaded = load_task_library(path);
   if (!loaded.ok()) {
     std::cerr << "exoctl: " << loaded.status().message() << "\n";
