@@ -58,12 +58,13 @@ function(exo_library name dir)
   endif()
 endfunction()
 
-# src/: library exo_core, layered (core <- config, model, algo <- devices, hal, telemetry, offline)
+# src/: library exo_core, layered (core <- config, model, algo, safety <- devices, hal, telemetry, offline)
 exo_library(exo_base        src/core)
 exo_library(exo_config      src/config      exo_base nlohmann_json::nlohmann_json)
 exo_library(exo_model       src/model       exo_base exo_config)
 exo_library(exo_algo        src/algo        exo_base)
-exo_library(exo_telemetry   src/telemetry   exo_base exo_algo)
+exo_library(exo_safety      src/safety      exo_base exo_config)
+exo_library(exo_telemetry   src/telemetry   exo_base exo_algo exo_safety)
 exo_library(exo_devices     src/devices     exo_base exo_config exo_model exo_algo exo_telemetry)
 exo_library(exo_hpulse      src/devices/hpulse exo_devices)
 exo_library(exo_flexos      src/devices/flexos exo_devices)
@@ -71,7 +72,7 @@ exo_library(exo_hal         src/hal         exo_base)
 exo_library(exo_hal_sim     src/hal/sim     exo_hal exo_config exo_model)
 exo_library(exo_offline     src/offline     exo_algo exo_telemetry exo_config nlohmann_json::nlohmann_json)
 add_library(exo_core INTERFACE)
-target_link_libraries(exo_core INTERFACE exo_base exo_config exo_model exo_algo exo_telemetry
+target_link_libraries(exo_core INTERFACE exo_base exo_config exo_model exo_algo exo_safety exo_telemetry
   exo_devices exo_hpulse exo_flexos exo_hal exo_hal_sim exo_offline)
 
 # runtime/: loop thread, queues, snapshot, rt setup, clocks, writer

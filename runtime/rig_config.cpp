@@ -23,13 +23,19 @@ void RuntimeParams::register_in(const Profile& profile, ParamTable* params) {
   for (size_t i = 0; i < std::size(kPopulationKeys); ++i)
     if (profile.find(kPopulationKeys[i].key) != nullptr)
       params->add(kPopulationKeys[i].key, kPopulationKeys[i].unit, true, &population[i], kRuntimeOwner);
+  safety.device = profile.device == "flexos" ? SafetyDevice::kFlexos : SafetyDevice::kHpulse;
+  register_safety_params(&safety, params, kRuntimeOwner);
 }
 
 Status configure_rig(const Profile& profile, Device* device, Hal* hal, ParamTable* params, RuntimeParams* runtime) {
   if (Status s = device->configure(profile, params); !s) return s;
   if (Status s = hal->configure(profile, params); !s) return s;
   runtime->register_in(profile, params);
-  return params->bind(profile);
+  if (Status s = params->bind(profile); !s) return s;
+  Result<SafetyConfig> safety = safety_config_from_profile(profile);
+  if (!safety.ok()) return safety.status();
+  runtime->safety = safety.value();
+  return Status::Ok();
 }
 
 }  // namespace exo

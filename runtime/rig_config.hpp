@@ -7,6 +7,7 @@
 #include "src/config/profile.hpp"
 #include "src/devices/device.hpp"
 #include "src/hal/hal.hpp"
+#include "src/safety/safety_config.hpp"
 
 namespace exo {
 
@@ -20,12 +21,16 @@ struct RuntimeParams {
   /// `subject.bmi_sd_kg_m2`, each optional, live). The console reads them from the
   /// profile in force; they are bound here so that the profile may hold them.
   double population[6] = {};
-  /// Registers command_lead_s and those population keys the profile has.
+  /// The safety supervisor's thresholds (`safety.*` and the device keys it reads);
+  /// complete and validated after configure_rig.
+  SafetyConfig safety;
+  /// Registers command_lead_s, those population keys the profile has, and the
+  /// device's `safety.*` keys.
   void register_in(const Profile& profile, ParamTable* params);
 };
 
-/// device.configure, hal.configure, runtime keys, bind. On error the pieces must be
-/// discarded (some may be configured).
+/// device.configure, hal.configure, runtime keys, bind, then the safety config's
+/// cross-key checks. On error the pieces must be discarded (some may be configured).
 Status configure_rig(const Profile& profile, Device* device, Hal* hal, ParamTable* params, RuntimeParams* runtime);
 
 }  // namespace exo

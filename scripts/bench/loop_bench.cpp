@@ -37,6 +37,7 @@ class EmptyDevice final : public Device {
   void apply(const LoopCommand& /*command*/) noexcept override {}
   void param_changed(int /*param_index*/) noexcept override {}
   void fill(Sample* /*sample*/) const noexcept override {}
+  bool enabled() const noexcept override { return false; }
 };
 
 class EmptyHal final : public Hal {
@@ -47,6 +48,8 @@ class EmptyHal final : public Hal {
   void apply(const LoopCommand& /*command*/) noexcept override {}
   void param_changed(int /*param_index*/) noexcept override {}
   bool is_simulated() const noexcept override { return true; }
+  void emergency_stop() noexcept override {}
+  void release_emergency_stop() noexcept override {}
 };
 
 /// One timed run of a configured device and backend (see time_fast_loop).

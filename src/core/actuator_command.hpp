@@ -14,6 +14,10 @@ struct ArmActuation {
   double spindle_target_mm = 0.0;
   /// False: the spindle is idle (stops where it is and holds).
   bool spindle_enabled = false;
+  /// H-PULSE HOLD: stop the spindle at once (the drive's quick stop, at
+  /// `spindle.quick_stop_mm_per_s2`) and keep the present pre-tension. Overrides
+  /// spindle_enabled.
+  bool spindle_quick_stop = false;
   /// Flexos: motor torque command (after the final clamp), N·m.
   double motor_torque_Nm = 0.0;
   /// Flexos: false = safe torque off (zero current, drive disabled).

@@ -25,6 +25,22 @@ struct ArmSensors {
   double motor_rad = 0.0;
   /// Flexos: SEA spring deflection γ = θ − q from the deflection encoder, rad.
   double deflection_rad = 0.0;
+
+  // --- diagnostics (read by the safety supervisor, src/safety) ---
+  /// Backend time at which the arm's angle sensor (H-PULSE angle sensor, Flexos arm
+  /// IMU) last delivered a new reading, s (same clock as SensorFrame::t_s).
+  double angle_rx_t_s = 0.0;
+  /// H-PULSE: false when the spindle position sensor gives no reading (spindle_mm is
+  /// then meaningless).
+  bool spindle_sensor_ok = true;
+  /// H-PULSE: the spindle's home switch (at the 0 mm end of its travel) is closed.
+  bool home_switch = false;
+  /// H-PULSE: the spindle's end switch (at the far end of its travel) is closed.
+  bool end_switch = false;
+  /// Flexos: motor current measured by the drive, A.
+  double current_A = 0.0;
+  /// Flexos: backend time of the drive's last answer (its status frame), s.
+  double drive_rx_t_s = 0.0;
 };
 
 /// All sensors of one control cycle.
@@ -36,6 +52,15 @@ struct SensorFrame {
   double trunk_deg = 0.0;
   /// Flexos: trunk inclination rate from the back IMU, deg/s.
   double trunk_rate_dps = 0.0;
+  /// Flexos: backend time at which the back IMU last delivered a new reading, s.
+  double trunk_rx_t_s = 0.0;
+  /// Bus cycles the backend missed since the previous frame (a fieldbus reports them;
+  /// the simulator's `overrun_burst` fault injects them). The supervisor counts them
+  /// with the loop's own overruns.
+  uint32_t missed_cycles = 0;
+  /// True once the backend's torque was cut from outside the loop (Hal::emergency_stop,
+  /// the watchdog) and until the loop releases it: the supervisor latches `watchdog`.
+  bool emergency_stopped = false;
   /// Simulator only (ground truth, not a sensor): the torque the subject's shoulder
   /// supplies per arm, N·m (see ArmSample::effort_Nm); NaN when unknown (hardware).
   std::array<double, kArmCount> effort_Nm{kUnknownEffort, kUnknownEffort};

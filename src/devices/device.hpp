@@ -41,6 +41,18 @@ class Device {
   virtual void param_changed(int param_index) noexcept = 0;
   /// Fills the per-arm part of a sample and the mode. Real-time safe.
   virtual void fill(Sample* sample) const noexcept = 0;
+
+  /// True while the device is enabled (kEnable accepted, not disabled since): it may
+  /// assist in a mode other than off. Real-time safe.
+  virtual bool enabled() const noexcept = 0;
+  /// H-PULSE: true while a `home` run (kHome) moves the spindles. Real-time safe.
+  virtual bool homing() const noexcept { return false; }
+  /// H-PULSE: the supervisor found an arm's spindle position uncertain (sensor lost,
+  /// end-stop early): the level reads unknown and fixed/adaptive need `home` first.
+  /// Real-time safe.
+  virtual void position_lost(Arm /*arm*/) noexcept {}
+  /// H-PULSE: an arm's position is unknown until `home` succeeded. Real-time safe.
+  virtual bool homing_required(Arm /*arm*/) const noexcept { return false; }
 };
 
 /// ParamBinding::owner values.

@@ -27,10 +27,17 @@ enum class CommandKind : uint8_t {
   kSimTrunk,        ///< a = trunk inclination, deg (Flexos simulator: the subject bends)
   kSimLoad,         ///< arms, a = load each arm carries, kg (until a trace with a load column)
   kSimWorn,         ///< flag: the subject wears the exoskeleton (false: NO EXO, its torque does not reach the arm)
-  // Flexos device
-  kEnable,          ///< flag: enable (true) or disable the motors
+  kSimFault,        ///< level = SimFaultClass (-1: remove every injection), arms (or flag: the trunk IMU),
+                    ///< a = onset delay s, b = duration s (+inf: until removed), c = magnitude (NaN: the class default)
+  // device (enable: both)
+  kEnable,          ///< flag: enable (true: refused while a fault is latched) or disable (both devices)
   kFeedForward,     ///< flag: velocity feed-forward on or off
   kCalibrateImu,    ///< value = averaging time, s
+  // safety (the supervisor in the loop)
+  kEstop,           ///< latch the `estop` fault: STO (Flexos) / HOLD (H-PULSE) at once
+  kClear,           ///< clear the latched faults: fault -> disabled
+  kSafeStop,        ///< flag true: SS1 ramp (Flexos) / HOLD, then disabled; false: at once (STO)
+  kHome,            ///< H-PULSE: seek the home switch, re-zero the spindle position (from disabled)
   // runtime
   kMark,            ///< label
   kTrialStart,      ///< trial (an event only: the loop records when it took effect)

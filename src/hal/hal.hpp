@@ -27,6 +27,18 @@ class Hal {
   /// Called after a live parameter of this backend changed. Real-time safe.
   virtual void param_changed(int param_index) noexcept = 0;
   virtual bool is_simulated() const noexcept = 0;
+
+  /// Cuts the actuators from outside the loop (the watchdog thread): Flexos STO, the
+  /// spindle's quick stop. Every later write() is overridden until
+  /// release_emergency_stop(), and every frame reports emergency_stopped. Thread-safe
+  /// and lock-free (an atomic flag); callable from any thread.
+  virtual void emergency_stop() noexcept = 0;
+  /// Lets write() drive the actuators again (the loop, on `clear`). Real-time safe.
+  virtual void release_emergency_stop() noexcept = 0;
+  /// Simulator only: applies the injected controller faults (cmd_nan, gain_x10,
+  /// sign_flip) to the device's command before the supervisor sees it; a real backend
+  /// leaves the command alone. Real-time safe.
+  virtual void tamper(ActuatorCommand* /*command*/) noexcept {}
 };
 
 }  // namespace exo

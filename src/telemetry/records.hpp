@@ -9,6 +9,7 @@
 
 #include "src/algo/adaptive_algorithm.hpp"
 #include "src/core/arm.hpp"
+#include "src/safety/fault.hpp"
 
 namespace exo {
 
@@ -81,6 +82,7 @@ struct Sample {
   uint64_t tick = 0;          ///< control tick (t = tick / loop rate)
   double t_s = 0;             ///< monotonic time since the session started, s
   Mode mode = Mode::kOff;
+  SafetyState state = SafetyState::kDisabled;  ///< the supervisor's state after this tick
   std::array<ArmSample, kArmCount> arm{};
   FlexosStatus flexos;        ///< Flexos only
 };
@@ -109,7 +111,19 @@ enum class EventKind : uint8_t {
   /// Simulator: the subject wears the exoskeleton (value 1) or not (0, a NO EXO
   /// condition: the exoskeleton's torque does not reach the arm).
   kWorn = 10,
+  /// `clear`: value 1 the latched faults were cleared (state disabled), 0 refused
+  /// (nothing latched).
+  kClear = 11,
+  /// H-PULSE `home`: value HomeState.
+  kHome = 12,
+  /// A commanded safe stop (SIGINT, SIGTERM): value 1 SS1 ramp / HOLD, 0 at once (STO).
+  kSafeStop = 13,
+  /// `enable` refused by the supervisor: label says why ("fault latched", "homing required").
+  kEnableRefused = 14,
 };
+
+/// State of a homing run in a kHome event (its `value`).
+enum class HomeState : int { kStart = 0, kDone = 1, kFailed = 2 };
 
 /// State of a protocol run in a kProtocol event (its `value`).
 enum class ProtocolState : int { kStart = 0, kEnd = 1, kAbort = 2, kInterrupt = 3 };
@@ -129,13 +143,14 @@ struct EventRecord {
 };
 
 /// What travels through the telemetry ring.
-enum class RecordKind : uint8_t { kSample = 0, kWindow = 1, kEvent = 2, kEnd = 3 };
+enum class RecordKind : uint8_t { kSample = 0, kWindow = 1, kEvent = 2, kEnd = 3, kFault = 4 };
 
 struct Record {
   RecordKind kind = RecordKind::kSample;
   Sample sample;          ///< valid when kind == kSample
   WindowRecord window;    ///< valid when kind == kWindow
   EventRecord event;      ///< valid when kind == kEvent
+  FaultRecord fault;      ///< valid when kind == kFault: a fault latched
   uint64_t end_tick = 0;  ///< kEnd: the loop stopped after this tick
 };
 

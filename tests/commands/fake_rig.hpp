@@ -6,6 +6,7 @@
 /// commands and its own parameter changes. Their logs have a fixed capacity, so the
 /// loop thread never allocates in them. The loop thread writes them; a test reads them
 /// once the loop is idle (simulated clock, after wait_completed()) or has ended.
+#include <atomic>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -74,6 +75,8 @@ class FakeDevice final : public Device {
   double dt_s = 0;           ///< dt_s of the latest update()
 
   const char* name() const noexcept override { return "fake"; }
+  bool enabled() const noexcept override { return device_enabled; }
+  bool device_enabled = false;  ///< the last kEnable's flag
 
   Status configure(const Profile&, ParamTable* params) override {
     params->add(kGainKey, "1", true, &gain, kDeviceOwner);
@@ -104,6 +107,7 @@ class FakeDevice final : public Device {
   void apply(const LoopCommand& command) noexcept override {
     if (command.kind == CommandKind::kSetMode) mode_ = command.mode;
     if (command.kind == CommandKind::kSetLevel) level_ = command.level;
+    if (command.kind == CommandKind::kEnable) device_enabled = command.flag;
     Arrival arrival;
     arrival.tick = next_tick_;
     arrival.kind = command.kind;
@@ -175,6 +179,9 @@ class FakeHal final : public Hal {
     arrivals.add(arrival);
   }
   bool is_simulated() const noexcept override { return true; }
+  void emergency_stop() noexcept override { emergency_stops.fetch_add(1); }
+  void release_emergency_stop() noexcept override {}
+  std::atomic<int> emergency_stops{0};  ///< emergency_stop() calls (the watchdog)
 };
 
 /// A fake device and hal configured into one parameter table. Stays where it was

@@ -87,7 +87,7 @@ class FlexosDevice final : public Device {
   const FlexosDeviceConfig& config() const noexcept { return config_; }
   Mode mode() const noexcept { return mode_; }
   /// Enable requested (and accepted); the motors run only outside off mode.
-  bool enabled() const noexcept { return enabled_; }
+  bool enabled() const noexcept override { return enabled_; }
   bool calibrated() const noexcept { return calibration_.valid(); }
 
  private:

@@ -71,6 +71,7 @@ class HpulseDevice final : public Device {
 
   const HpulseConfig& config() const noexcept { return config_; }
   Mode mode() const noexcept { return mode_; }
+  bool enabled() const noexcept override { return mode_ != Mode::kOff; }
 
  private:
   struct ArmState {

@@ -21,6 +21,7 @@
 /// the SEA's true joint torque τj at the start of the tick; and the load each arm
 /// carries.
 #include <array>
+#include <atomic>
 #include <cstdint>
 
 #include "src/core/arm.hpp"
@@ -67,6 +68,10 @@ class FlexosSimHal final : public Hal {
   /// Hands the live constants to the models; no state changes. Real-time safe.
   void param_changed(int param_index) noexcept override;
   bool is_simulated() const noexcept override { return true; }
+  /// Thread-safe (an atomic flag). See Hal.
+  void emergency_stop() noexcept override { emergency_stop_.store(true, std::memory_order_release); }
+  /// Real-time safe.
+  void release_emergency_stop() noexcept override { emergency_stop_.store(false, std::memory_order_release); }
 
   uint64_t tick() const noexcept { return tick_; }
   double time_s() const noexcept { return static_cast<double>(tick_) * dt_s_; }
@@ -99,6 +104,7 @@ class FlexosSimHal final : public Hal {
   bool frame_fresh_ = false;
   bool worn_ = true;  ///< false (NO EXO): the exoskeleton's torque does not reach the arm
   SensorFrame frame_;
+  std::atomic<bool> emergency_stop_{false};  ///< set by emergency_stop() from any thread
   std::array<SubjectSim, kArmCount> subject_{};
   SubjectSim trunk_;
   std::array<SeaPlant, kArmCount> plant_{};

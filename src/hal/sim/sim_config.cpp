@@ -21,6 +21,8 @@ void register_sim_params(SimConfig* config, ParamTable* table, int owner) {
   table->add("spindle.accel_mm_per_s2", "mm/s^2", kLive, &spindle.accel_mm_per_s2, owner);
   table->add("spindle.position_gain_1_per_s", "1/s", kLive, &spindle.position_gain_1_per_s, owner);
   table->add("spindle.encoder_resolution_mm", "mm", kLive, &spindle.encoder_resolution_mm, owner);
+  table->add("spindle.quick_stop_mm_per_s2", "mm/s^2", kLive, &spindle.quick_stop_mm_per_s2, owner);
+  table->add("spindle.switch_band_mm", "mm", kLive, &spindle.switch_band_mm, owner);
   table->add("sensor.angle_noise_deg", "deg", kLive, &config->angle_noise_deg, owner);
   table->add("sensor.angle_resolution_deg", "deg", kLive, &config->angle_resolution_deg, owner);
   table->add("subject.transition_s", "s", kLive, &config->transition_s, owner);

@@ -16,6 +16,7 @@
 /// τ_exo = the spring torque at the true angle and the true spindle position (the
 /// device's spring model, src/model/spring_torque.hpp); and the load each arm carries.
 #include <array>
+#include <atomic>
 #include <cstdint>
 
 #include "src/core/arm.hpp"
@@ -64,6 +65,10 @@ class SimHal final : public Hal {
   /// Real-time safe.
   void param_changed(int param_index) noexcept override;
   bool is_simulated() const noexcept override { return true; }
+  /// Thread-safe (an atomic flag). See Hal.
+  void emergency_stop() noexcept override { emergency_stop_.store(true, std::memory_order_release); }
+  /// Real-time safe.
+  void release_emergency_stop() noexcept override { emergency_stop_.store(false, std::memory_order_release); }
 
   /// The present tick and its time, s. Real-time safe.
   uint64_t tick() const noexcept { return tick_; }
@@ -86,6 +91,7 @@ class SimHal final : public Hal {
   bool frame_fresh_ = false;
   bool worn_ = true;  ///< false (NO EXO): the exoskeleton's torque does not reach the arm
   SensorFrame frame_;
+  std::atomic<bool> emergency_stop_{false};  ///< set by emergency_stop() from any thread
   std::array<SubjectSim, kArmCount> subject_{};
   std::array<AngleSensorSim, kArmCount> sensor_{};
   std::array<SpindleSim, kArmCount> spindle_{};

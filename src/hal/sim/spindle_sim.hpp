@@ -18,6 +18,8 @@ struct SpindleSimConfig {
   double accel_mm_per_s2 = 0;        ///< acceleration limit, mm/s²
   double position_gain_1_per_s = 0;  ///< position loop gain, 1/s
   double encoder_resolution_mm = 0;  ///< encoder quantum, mm
+  double quick_stop_mm_per_s2 = 0;   ///< deceleration of a quick stop (HOLD), mm/s² (`spindle.quick_stop_mm_per_s2`)
+  double switch_band_mm = 0;         ///< the home/end switches close within this of their end, mm (`spindle.switch_band_mm`)
 };
 
 class SpindleSim {

@@ -210,6 +210,7 @@ TEST(SimHal, AloneRegistersItsOwnKeysAndTheEffortsKeysWithTheHalOwner) {
   auto rig = configured(5);
   const std::map<std::string, bool> expected_live = {
       {"spindle.speed_mm_per_s", true},      {"spindle.accel_mm_per_s2", true},
+      {"spindle.quick_stop_mm_per_s2", true}, {"spindle.switch_band_mm", true},
       {"spindle.position_gain_1_per_s", true}, {"spindle.encoder_resolution_mm", true},
       {"sensor.angle_noise_deg", true},      {"sensor.angle_resolution_deg", true},
       {"subject.transition_s", true},        {"subject.angle_min_deg", false},
