@@ -33,6 +33,8 @@ struct LoopStatus {
   long loop_minor_faults = 0;       ///< minor page faults of the loop thread after warm-up
   int64_t wake_p50_ns = 0, wake_p99_ns = 0, wake_max_ns = 0;  ///< wake-up latency (real time)
   bool running = false;
+  /// The safety supervisor: state, latched faults, homing flags (H-PULSE).
+  SafetyStatus safety;
   /// Per arm, since the loop started: Σ effort² of the flexor (effort > 0) and
   /// extensor (effort < 0) parts, N²·m², and the samples summed (NaN efforts are not).
   /// The console differences two snapshots for a trial's RMS.
