@@ -11,12 +11,13 @@ void register_builtin_commands(Registry* registry, std::string_view device) {
        {&kHelpCommand, &kQuitCommand, &kWaitCommand, &kMarkCommand, &kStatusCommand, &kLevelCommand, &kModeCommand,
         &kGetCommand, &kSetCommand, &kParamsCommand, &kProfileCommand, &kSimCommand, &kTelemetryCommand,
         &kSubjectCommand, &kConditionCommand, &kTrialCommand, &kStandCommand, &kRestCommand, &kPromptCommand,
-        &kRunCommand}) {
+        &kRunCommand, &kEnableCommand, &kDisableCommand, &kEstopCommand, &kClearCommand}) {
     if (!registry->add(*spec).ok()) std::abort();
   }
+  if (device == "hpulse")
+    if (!registry->add(kHomeCommand).ok()) std::abort();
   if (device == "flexos")
-    for (const CommandSpec* spec :
-         {&kEnableCommand, &kDisableCommand, &kCalibrateCommand, &kFeedForwardCommand, &kArmTorqueCommand})
+    for (const CommandSpec* spec : {&kCalibrateCommand, &kFeedForwardCommand, &kArmTorqueCommand})
       if (!registry->add(*spec).ok()) std::abort();
 }
 

@@ -4,6 +4,8 @@
 /// help and completion come from those records.
 #include "commands/command_spec.hpp"
 #include "commands/registry.hpp"
+#include "src/devices/device_command.hpp"
+#include "src/safety/fault.hpp"
 
 namespace exo {
 
@@ -20,9 +22,12 @@ extern const CommandSpec kParamsCommand;
 extern const CommandSpec kProfileCommand;    // cmd_profile.cpp
 extern const CommandSpec kSimCommand;        // cmd_sim.cpp
 extern const CommandSpec kTelemetryCommand;  // cmd_telemetry.cpp
-extern const CommandSpec kEnableCommand;     // cmd_flexos.cpp
+extern const CommandSpec kEnableCommand;     // cmd_safety.cpp
 extern const CommandSpec kDisableCommand;
-extern const CommandSpec kCalibrateCommand;
+extern const CommandSpec kEstopCommand;
+extern const CommandSpec kClearCommand;
+extern const CommandSpec kHomeCommand;
+extern const CommandSpec kCalibrateCommand;  // cmd_flexos.cpp
 extern const CommandSpec kFeedForwardCommand;
 extern const CommandSpec kArmTorqueCommand;  // cmd_arm_torque.cpp
 extern const CommandSpec kSubjectCommand;    // cmd_protocol.cpp
@@ -39,6 +44,20 @@ void register_builtin_commands(Registry* registry, std::string_view device);
 
 /// The exo::Context behind a CommandContext.
 Context& context_of(CommandContext& ctx);
+
+/// A latched fault in one phrase (cmd_safety.cpp): its code, the sensor and arm it
+/// concerns and its time, e.g. `sensor_nan (angle, left) at 12.345 s`, `estop at 3.000 s`.
+std::string fault_text(const FaultRecord& fault);
+
+/// The arms whose spindle position is unknown until `home` (cmd_safety.cpp), e.g.
+/// `left` or `left, right`; empty when none is.
+std::string arms_needing_home(const SafetyStatus& safety);
+
+/// `sim fault CLASS [--arm left|right|trunk] [--after S] [--for S] [--magnitude X]`
+/// (cmd_sim.cpp): `args` are the words after `fault`, `device` the session's device.
+/// The kSimFault command it queues (arms both without --arm; b = +inf without --for,
+/// c = NaN without --magnitude), or an error naming the wrong argument.
+Result<LoopCommand> parse_sim_fault(std::span<const std::string_view> args, std::string_view device);
 
 /// `telemetry start` (cmd_telemetry.cpp): `args` are `start` and its options. Returns
 /// the new stream's id; a file stream's header carries the subject and the protocol

@@ -1,4 +1,4 @@
-// enable, disable, calibrate imu, ff: the Flexos active device.
+// calibrate imu, ff: the Flexos active device (enable and disable: cmd_safety.cpp).
 #include <cstring>
 
 #include "commands/arg_parse.hpp"
@@ -16,30 +16,6 @@ std::string result_text(const FlexosStatus& status) {
                      strnlen(status.calibration_result.data(), status.calibration_result.size()));
 }
 
-Status run_enable(CommandContext& ctx, std::span<const std::string_view>) {
-  Context& c = context_of(ctx);
-  const FlexosStatus status = c.loop().status().sample.flexos;
-  if (status.calibrating) return Status::Error("enable: IMU calibration is still running");
-  if (!status.calibrated)
-    return Status::Error("enable: refused until 'calibrate imu' has succeeded in this session");
-  LoopCommand command;
-  command.kind = CommandKind::kEnable;
-  command.flag = true;
-  if (Status s = c.send(command); !s) return s.prefixed("enable");
-  c.enabled = true;
-  return Status::Ok();
-}
-
-Status run_disable(CommandContext& ctx, std::span<const std::string_view>) {
-  Context& c = context_of(ctx);
-  LoopCommand command;
-  command.kind = CommandKind::kEnable;
-  command.flag = false;
-  if (Status s = c.send(command); !s) return s.prefixed("disable");
-  c.enabled = false;
-  return Status::Ok();
-}
-
 Status run_calibrate(CommandContext& ctx, std::span<const std::string_view> args) {
   Context& c = context_of(ctx);
   if (args[0] != "imu") return Status::Error("calibrate: expected 'imu', got '" + std::string(args[0]) + "'");
@@ -53,7 +29,8 @@ Status run_calibrate(CommandContext& ctx, std::span<const std::string_view> args
   } else if (args.size() != 1) {
     return Status::Error("calibrate: usage: calibrate imu [--seconds S]");
   }
-  if (c.enabled) return Status::Error("calibrate imu: refused while the motors are enabled ('disable' first)");
+  // The loop disables the motors when a fault latches: ask it, not only what was commanded.
+  if (c.device_enabled()) return Status::Error("calibrate imu: refused while the motors are enabled ('disable' first)");
   const uint32_t before = c.loop().status().sample.flexos.calibrations;
   LoopCommand command;
   command.kind = CommandKind::kCalibrateImu;
@@ -84,9 +61,6 @@ Status run_ff(CommandContext& ctx, std::span<const std::string_view> args) {
 
 }  // namespace
 
-const CommandSpec kEnableCommand{"enable", "enable", "enable the motors (needs a valid IMU calibration)", 0, 0,
-                                 run_enable};
-const CommandSpec kDisableCommand{"disable", "disable", "disable the motors: safe torque off", 0, 0, run_disable};
 const CommandSpec kCalibrateCommand{
     "calibrate", "calibrate imu [--seconds S]",
     "average the IMUs while the subject stands still, upright, arms down", 1, 3, run_calibrate, nullptr,

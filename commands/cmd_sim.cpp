@@ -1,17 +1,25 @@
-// sim hold|sine|trace|task|load|noise|trunk: what the simulated subject does.
+// sim hold|sine|trace|task|load|noise|trunk: what the simulated subject does; sim fault:
+// what goes wrong in the simulated hardware.
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <vector>
 
 #include "commands/arg_parse.hpp"
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
 #include "commands/sim_task.hpp"
+#include "src/hal/sim/sim_fault.hpp"
 #include "src/offline/trace_reader.hpp"
 
 namespace exo {
 namespace {
 
-constexpr std::string_view kSimWords[] = {"hold", "sine", "trace", "task", "load", "worn", "noise", "trunk"};
+constexpr std::string_view kSimWords[] = {"hold", "sine", "trace", "task", "load", "worn", "noise", "trunk", "fault"};
 constexpr std::string_view kTaskOptions[] = {"--seconds", "--load-kg"};
+constexpr std::string_view kFaultOptions[] = {"--arm", "--after", "--for", "--magnitude"};
 constexpr std::string_view kArmWords[] = {"left", "right", "both"};
 
 struct AngleRange {
@@ -172,6 +180,73 @@ Status sim_trunk(Context& c, std::span<const std::string_view> args) {
   return c.send(command).prefixed("sim trunk");
 }
 
+/// Classes that act on the loop's timing, not on one arm's hardware.
+bool acts_on_the_loop(SimFaultClass cls) {
+  return cls == SimFaultClass::kOverrunBurst || cls == SimFaultClass::kLoopHang || cls == SimFaultClass::kClockStep;
+}
+
+/// Classes that the back IMU can have too (Flexos): the angle sensor ones.
+bool imu_class(SimFaultClass cls) { return sim_fault_info(cls).name.starts_with("imu_"); }
+
+std::string_view devices_name(SimFaultDevices devices) {
+  switch (devices) {
+    case SimFaultDevices::kBoth: return "both";
+    case SimFaultDevices::kHpulse: return "hpulse";
+    case SimFaultDevices::kFlexos: return "flexos";
+  }
+  return "both";
+}
+
+std::string default_magnitude_text(const SimFaultInfo& info) {
+  if (std::isnan(info.default_magnitude)) return "-";
+  std::string text = number_text(info.default_magnitude);
+  if (!info.unit.empty() && info.unit != "1") text += " " + std::string(info.unit);
+  return text;
+}
+
+/// `sim fault list`: every class of kSimFaults, one line each.
+void print_fault_list(Context& c) {
+  std::vector<std::array<std::string, 5>> rows = {{"class", "devices", "latches", "default", "summary"}};
+  for (const SimFaultInfo& info : kSimFaults)
+    rows.push_back({std::string(info.name), std::string(devices_name(info.devices)),
+                    info.expected == FaultCode::kNone ? std::string("none (tolerated)")
+                                                      : std::string(fault_code_name(info.expected)),
+                    default_magnitude_text(info), std::string(info.summary)});
+  std::array<size_t, 4> width{};
+  for (const auto& row : rows)
+    for (size_t i = 0; i < width.size(); ++i) width[i] = std::max(width[i], row[i].size());
+  std::ostream& out = c.out();
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < width.size(); ++i) out << row[i] << std::string(width[i] - row[i].size() + 2, ' ');
+    out << row[4] << "\n";
+  }
+}
+
+/// The value after an option of `sim fault`, as a finite number.
+Result<double> fault_option_number(std::span<const std::string_view> args, size_t i) {
+  const std::string what = "sim fault " + std::string(args[i]);
+  if (i + 1 >= args.size()) return Status::Error(what + ": expected a value");
+  return parse_number(args[i + 1], what);
+}
+
+Status sim_fault(Context& c, std::span<const std::string_view> args) {
+  if (args.size() < 2) return Status::Error("sim fault: expected CLASS, list or clear");
+  if (args[1] == "list" || args[1] == "clear") {
+    if (args.size() > 2) return Status::Error("sim fault " + std::string(args[1]) + ": takes no arguments");
+    if (args[1] == "list") {
+      print_fault_list(c);
+      return Status::Ok();
+    }
+    LoopCommand command;
+    command.kind = CommandKind::kSimFault;
+    command.level = -1;
+    return c.send(command).prefixed("sim fault clear");
+  }
+  Result<LoopCommand> command = parse_sim_fault(args.subspan(1), c.device_name());
+  if (!command.ok()) return command.status();
+  return c.send(command.value()).prefixed("sim fault");
+}
+
 Status run_sim(CommandContext& ctx, std::span<const std::string_view> args) {
   Context& c = context_of(ctx);
   if (!c.simulated_hardware())
@@ -185,7 +260,9 @@ Status run_sim(CommandContext& ctx, std::span<const std::string_view> args) {
   if (verb == "worn") return sim_flag(c, args, CommandKind::kSimWorn);
   if (verb == "noise") return sim_flag(c, args, CommandKind::kSimNoise);
   if (verb == "trunk") return sim_trunk(c, args);
-  return Status::Error("sim: expected hold, sine, trace, task, load, worn, noise or trunk, got '" + std::string(verb) + "'");
+  if (verb == "fault") return sim_fault(c, args);
+  return Status::Error("sim: expected hold, sine, trace, task, load, worn, noise, trunk or fault, got '" +
+                       std::string(verb) + "'");
 }
 
 std::vector<std::string> complete_sim(CommandContext& ctx, int arg_index, std::span<const std::string_view> args) {
@@ -199,6 +276,20 @@ std::vector<std::string> complete_sim(CommandContext& ctx, int arg_index, std::s
   } else if (args[0] == "task" && arg_index >= 2 && arg_index % 2 == 0) {
     for (std::string_view option : kTaskOptions)
       if (std::find(args.begin() + 2, args.end(), option) == args.end()) words.emplace_back(option);
+  } else if (args[0] == "fault" && arg_index == 1) {
+    words = {"list", "clear"};
+    for (const SimFaultInfo& info : kSimFaults)
+      if (sim_fault_applies(*parse_sim_fault_class(info.name), context_of(ctx).device_name()))
+        words.emplace_back(info.name);
+  } else if (args[0] == "fault" && arg_index >= 2 && parse_sim_fault_class(args[1])) {
+    if (arg_index % 2 == 0) {
+      for (std::string_view option : kFaultOptions)
+        if (std::find(args.begin() + 2, args.end(), option) == args.end()) words.emplace_back(option);
+    } else if (args[static_cast<size_t>(arg_index) - 1] == "--arm") {
+      words = {"left", "right"};
+      if (context_of(ctx).device_name() == "flexos" && imu_class(*parse_sim_fault_class(args[1])))
+        words.emplace_back("trunk");
+    }
   } else if ((args[0] == "hold" && arg_index == 2) || (args[0] == "sine" && arg_index == 4) ||
              (args[0] == "trace" && arg_index == 2) || (args[0] == "load" && arg_index == 2)) {
     for (std::string_view word : kArmWords) words.emplace_back(word);
@@ -208,13 +299,78 @@ std::vector<std::string> complete_sim(CommandContext& ctx, int arg_index, std::s
 
 }  // namespace
 
+Result<LoopCommand> parse_sim_fault(std::span<const std::string_view> args, std::string_view device) {
+  if (args.empty()) return Status::Error("sim fault: expected CLASS, list or clear");
+  const std::optional<SimFaultClass> cls = parse_sim_fault_class(args[0]);
+  if (!cls) return Status::Error("sim fault: unknown class '" + std::string(args[0]) + "' (see 'sim fault list')");
+  const SimFaultInfo& info = sim_fault_info(*cls);
+  if (!sim_fault_applies(*cls, device))
+    return Status::Error("sim fault: " + std::string(info.name) + " applies to " +
+                         std::string(devices_name(info.devices)) + " only; this session runs " + std::string(device));
+  LoopCommand command;
+  command.kind = CommandKind::kSimFault;
+  command.level = static_cast<int>(*cls);
+  command.arms = ArmMask::both();
+  command.a = 0;
+  command.b = std::numeric_limits<double>::infinity();
+  command.c = std::numeric_limits<double>::quiet_NaN();
+  bool seen[std::size(kFaultOptions)] = {};
+  for (size_t i = 1; i < args.size(); i += 2) {
+    const std::string_view option = args[i];
+    const auto known = std::find(std::begin(kFaultOptions), std::end(kFaultOptions), option);
+    if (known == std::end(kFaultOptions))
+      return Status::Error("sim fault: unknown option '" + std::string(option) +
+                           "' (--arm, --after, --for or --magnitude)");
+    bool& given = seen[static_cast<size_t>(known - std::begin(kFaultOptions))];
+    if (given) return Status::Error("sim fault: " + std::string(option) + " given twice");
+    given = true;
+    if (option == "--arm") {
+      if (i + 1 >= args.size()) return Status::Error("sim fault --arm: expected a value");
+      const std::string_view word = args[i + 1];
+      if (acts_on_the_loop(*cls))
+        return Status::Error("sim fault --arm: " + std::string(info.name) + " acts on the loop, not on an arm");
+      if (word == "trunk") {
+        if (device != "flexos" || !imu_class(*cls))
+          return Status::Error("sim fault --arm: trunk (the back IMU) takes only the imu_* classes on flexos");
+        command.arms = ArmMask{false, false};
+        command.flag = true;
+        continue;
+      }
+      Result<ArmMask> arms = parse_arms(word);
+      if (!arms.ok())
+        return Status::Error("sim fault --arm: expected left, right or trunk, got '" + std::string(word) + "'");
+      command.arms = arms.value();
+      continue;
+    }
+    Result<double> value = fault_option_number(args, i);
+    if (!value.ok()) return value.status();
+    if (option == "--after") {
+      if (value.value() < 0)
+        return Status::Error("sim fault --after: must be 0 s or more, got " + std::string(args[i + 1]));
+      command.a = value.value();
+    } else if (option == "--for") {
+      if (value.value() <= 0)
+        return Status::Error("sim fault --for: must be positive, got " + std::string(args[i + 1]));
+      command.b = value.value();
+    } else {
+      if (std::isnan(info.default_magnitude))
+        return Status::Error("sim fault --magnitude: " + std::string(info.name) + " takes no magnitude");
+      command.c = value.value();
+    }
+  }
+  if (*cls == SimFaultClass::kLoopHang && !seen[2])
+    return Status::Error("sim fault loop_hang: needs --for S (read() blocks that long, wall time)");
+  return command;
+}
+
 const CommandSpec kSimCommand{
     "sim",
     "sim hold DEG | sine MEAN_DEG AMP_DEG PERIOD_S | trace FILE [left|right|both] | task NAME [--seconds S] "
-    "[--load-kg KG] | load KG [left|right|both] | worn on|off | noise on|off | trunk DEG",
+    "[--load-kg KG] | load KG [left|right|both] | worn on|off | noise on|off | trunk DEG | fault CLASS "
+    "[--arm left|right|trunk] [--after S] [--for S] [--magnitude X] | fault list | fault clear",
     "make the simulated subject hold, swing, replay a trace, perform a task, carry a load, bend (Flexos), "
-    "wear the exoskeleton or not; switch sensor noise",
-    2, 6, run_sim, complete_sim, {},
+    "wear the exoskeleton or not; switch sensor noise; inject a hardware fault",
+    2, 10, run_sim, complete_sim, {},
     "The arm blends to a new trajectory over subject.transition_s. A trace is a CSV or NDJSON file\n"
     "in the replay format (see README); it plays from the session time and holds its last angle.\n"
     "sim task NAME: both arms perform a task of the task library (A..F of the H-PULSE paper; rom,\n"
@@ -223,6 +379,11 @@ const CommandSpec kSimCommand{
     "half per arm while held); it does not wait. The motion is drawn from the session seed, the\n"
     "subject and the number of tasks started. sim load KG: the load each arm carries, kg.\n"
     "sim worn off: the subject works without the exoskeleton (a NO EXO condition): its torque does\n"
-    "not reach the arm, so the simulated effort carries the whole arm; on (the default) again."};
+    "not reach the arm, so the simulated effort carries the whole arm; on (the default) again.\n"
+    "sim fault CLASS: the simulated hardware misbehaves (the detectors see it as they would a real\n"
+    "fault): on both arms, or --arm left|right (trunk: the back IMU, imu_* classes on Flexos), from\n"
+    "--after S after the session time (default 0), for --for S (default: until 'sim fault clear'),\n"
+    "with --magnitude X in the class's unit (default: the class's). 'sim fault list' shows the\n"
+    "classes, their devices, the fault each should latch and their default magnitudes."};
 
 }  // namespace exo

@@ -49,6 +49,30 @@ void print_flexos_arms(Context& c, const LoopStatus& s) {
   out << line;
 }
 
+std::string fault_arm_name(const FaultRecord& fault) {
+  return fault.arm == 0 || fault.arm == 1 ? std::string(arm_name(static_cast<Arm>(fault.arm))) : "-";
+}
+
+/// The supervisor: its state, each latched fault, homing (H-PULSE), the counters.
+void print_safety(Context& c, const SafetyStatus& safety) {
+  std::ostream& out = c.out();
+  char line[256];
+  std::snprintf(line, sizeof line, "state    %s   faults latched since start %" PRIu64 "   clamp cycles %" PRIu64 "\n",
+                std::string(safety_state_name(safety.state)).c_str(), safety.faults_total, safety.clamp_cycles);
+  out << line;
+  for (int i = 0; i < safety.fault_count && i < kMaxLatchedFaults; ++i) {
+    const FaultRecord& f = safety.faults[static_cast<size_t>(i)];
+    std::snprintf(line, sizeof line, "fault    %-19s  sensor %-7s  arm %-5s  t %.3f s  value %s  reaction %s\n",
+                  std::string(fault_code_name(f.code)).c_str(), std::string(fault_source_name(f.source)).c_str(),
+                  fault_arm_name(f).c_str(), f.t_s, number_text(f.value).c_str(),
+                  std::string(reaction_name(f.reaction)).c_str());
+    out << line;
+  }
+  if (c.device_name() == "hpulse")
+    out << "homing   required: left " << (safety.homing_required[0] ? "yes" : "no") << ", right "
+        << (safety.homing_required[1] ? "yes" : "no") << "\n";
+}
+
 void print_text(Context& c, const LoopStatus& s) {
   std::ostream& out = c.out();
   char line[256];
@@ -56,6 +80,7 @@ void print_text(Context& c, const LoopStatus& s) {
                 c.device_name().c_str(), c.simulated_hardware() ? "simulated" : "hardware",
                 mode_name(s.sample.mode), s.sample.t_s, s.sample.tick);
   out << line;
+  print_safety(c, s.safety);
   if (c.device_name() == "flexos") {
     print_flexos_arms(c, s);
   } else {
@@ -92,6 +117,27 @@ void print_text(Context& c, const LoopStatus& s) {
   }
 }
 
+void append_safety_json(const Context& c, const SafetyStatus& safety, std::string* text) {
+  *text += ",\"state\":\"" + std::string(safety_state_name(safety.state)) + "\",\"faults\":[";
+  for (int i = 0; i < safety.fault_count && i < kMaxLatchedFaults; ++i) {
+    const FaultRecord& f = safety.faults[static_cast<size_t>(i)];
+    *text += i == 0 ? "{\"code\":\"" : ",{\"code\":\"";
+    *text += std::string(fault_code_name(f.code)) + "\",\"sensor\":\"" + std::string(fault_source_name(f.source)) +
+             "\",\"arm\":";
+    *text += f.arm == 0 || f.arm == 1 ? "\"" + fault_arm_name(f) + "\"" : std::string("null");
+    *text += ",\"t\":";
+    append_json_number(f.t_s, text);
+    *text += ",\"value\":";
+    append_json_number(f.value, text);
+    *text += ",\"reaction\":\"" + std::string(reaction_name(f.reaction)) + "\"}";
+  }
+  *text += "],\"faults_total\":" + std::to_string(safety.faults_total);
+  *text += ",\"clamp_cycles\":" + std::to_string(safety.clamp_cycles);
+  if (c.device_name() == "hpulse")
+    *text += std::string(",\"homing_required\":{\"left\":") + (safety.homing_required[0] ? "true" : "false") +
+             ",\"right\":" + (safety.homing_required[1] ? "true" : "false") + "}";
+}
+
 void print_json(Context& c, const LoopStatus& s) {
   std::string text = "{\"type\":\"status\",\"v\":1,\"device\":";
   append_json_string(c.device_name(), &text);
@@ -100,6 +146,7 @@ void print_json(Context& c, const LoopStatus& s) {
   text += "\",\"t\":";
   append_json_number(s.sample.t_s, &text);
   text += ",\"tick\":" + std::to_string(s.sample.tick);
+  append_safety_json(c, s.safety, &text);
   const bool flexos = c.device_name() == "flexos";
   for (Arm arm : kArms) {
     const ArmSample& a = s.sample.arm[static_cast<size_t>(index(arm))];
@@ -177,7 +224,8 @@ Status run_status(CommandContext& ctx, std::span<const std::string_view> args) {
 }  // namespace
 
 const CommandSpec kStatusCommand{"status", "status [--json]",
-                                 "show mode, per-arm angle, levels, spring position, torque, loop timing and streams",
+                                 "show mode, safety state and latched faults, per-arm angle, levels, spring position, "
+                                 "torque, loop timing and streams",
                                  0, 1, run_status, nullptr, kStatusWords};
 
 }  // namespace exo

@@ -78,6 +78,11 @@ Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view>
     provenance.subject = c.subject_id;
     provenance.protocol_path = c.protocol_path;
     provenance.protocol_sha256 = c.protocol_sha256;
+    if (config.rate_Hz < c.rate_Hz()) {  // a decimated recording gets the flight recorder's window
+      const auto window = c.writer().flight_recorder();
+      provenance.recorder_before_s = window.before_s;
+      provenance.recorder_after_s = window.after_s;
+    }
     header = encode_header(provenance);
   } else {
     return Status::Error("telemetry start: --to: expected stdout or file:PATH, got '" + to + "'");

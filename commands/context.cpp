@@ -94,6 +94,15 @@ std::vector<std::pair<std::string, double>> Context::calibration_values() const 
           {"right_arm_zero_deg", status.arm_offset_deg[1]}};
 }
 
+bool Context::device_enabled() {
+  if (!enabled) return false;
+  const SafetyStatus safety = loop_.status().safety;
+  if (safety.state == SafetyState::kFault || safety.state == SafetyState::kStopping ||
+      safety.faults_total > faults_at_enable)
+    enabled = false;
+  return enabled;
+}
+
 std::ostream& Context::out() { return stdout_streaming ? std::cerr : std::cout; }
 std::ostream& Context::err() { return std::cerr; }
 

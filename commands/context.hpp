@@ -77,8 +77,15 @@ class Context {
   /// The mode and fixed levels the console has commanded (the loop applies them at
   /// their stamped ticks; `status` shows what the loop reports).
   Mode mode = Mode::kOff;
-  /// Flexos: the motors as commanded (enable / disable).
+  /// The device as commanded (enable / disable). The loop disables it by itself when a
+  /// fault latches or a safe stop runs: read it through device_enabled().
   bool enabled = false;
+  /// The loop's count of faults latched since start when the last `enable` was sent:
+  /// a larger count since means the loop has disabled the device.
+  uint64_t faults_at_enable = 0;
+  /// `enabled`, following the loop: once a fault latched after the last `enable`
+  /// (or the supervisor is in state fault or stopping), `enabled` becomes false.
+  bool device_enabled();
   /// Keeps a trace the loop will read from `apply_tick` on, and frees the traces
   /// nothing can read any more: those before a later trace that drives both arms
   /// (`covers_all`: the simulator then lets go of every earlier trace, the trunk

@@ -225,9 +225,14 @@ RunOutcome run_protocol(CommandContext& ctx, const RunOptions& options) {
   if (stopped_at.empty()) {
     if (events) (void)send_protocol_event(c, ProtocolState::kEnd, name);
   } else {
-    // Safe state through the commands themselves; a refusal (already off) is fine.
+    // A safe stop (SS1 on Flexos, HOLD on H-PULSE) and its ramp, then mode off; the
+    // loop has disabled the device by then (a refusal, already off, is fine).
+    LoopCommand safe_stop;
+    safe_stop.kind = CommandKind::kSafeStop;
+    safe_stop.flag = true;
+    if (c.send(safe_stop).ok()) (void)c.wait(static_cast<double>(c.loop().safe_stop_ticks() + 1) / c.rate_Hz());
     (void)run_line(*c.registry, ctx, "mode off");
-    if (c.device_name() == "flexos") (void)run_line(*c.registry, ctx, "disable");
+    (void)run_line(*c.registry, ctx, "disable");
     if (events) (void)send_protocol_event(c, stop_state, stopped_at);
     outcome.status = Status::Error(stopped_at);
   }

@@ -8,6 +8,16 @@
 #include "runtime/alloc_counter.hpp"
 
 namespace exo {
+namespace {
+
+/// Copies a NUL-terminated text into a label, cut to fit.
+void copy_label(const char* text, std::array<char, kMaxLabelBytes + 1>* label) noexcept {
+  size_t i = 0;
+  for (; i < static_cast<size_t>(kMaxLabelBytes) && text[i] != '\0'; ++i) (*label)[i] = text[i];
+  (*label)[i] = '\0';
+}
+
+}  // namespace
 
 /// Device records go to the ring. In real time a full ring drops (counted); with the
 /// simulated clock the loop waits for the writer instead, so nothing is lost and
@@ -37,6 +47,12 @@ ControlLoop::ControlLoop(Device& device, Hal& hal, const ParamTable& params, con
     real_clock_ = std::make_unique<RealTimeClock>(period_ns, monotonic_time(), options.overrun_policy);
     clock_ = real_clock_.get();
   }
+  if (options.safety) {
+    supervisor_.configure(*options.safety);
+    supervised_ = true;
+    watchdog_ = std::make_unique<Watchdog>(hal, options.safety->watchdog_timeout_s);
+  }
+  status_.safety = supervisor_.status();
   snapshot_.publish(status_);
 }
 
@@ -45,6 +61,7 @@ ControlLoop::~ControlLoop() { stop(); }
 void ControlLoop::start() {
   running_.store(true, std::memory_order_release);
   status_.running = true;
+  if (watchdog_) watchdog_->start();
   thread_ = std::thread([this] { run(); });
   // The grant is set on the loop thread before its first tick; wait for it so that
   // rt_grant() is safe to read afterwards.
@@ -56,10 +73,21 @@ void ControlLoop::stop() {
     clock_->request_stop();
     thread_.join();
   }
+  if (watchdog_) watchdog_->stop();
 }
 
 void ControlLoop::join() {
   if (thread_.joinable()) thread_.join();
+  if (watchdog_) watchdog_->stop();
+}
+
+void ControlLoop::request_safe_stop(bool ramp) noexcept {
+  safe_stop_request_.store(ramp ? 1 : 2, std::memory_order_release);
+  if (sim_clock_) sim_clock_->set_horizon(clock_->completed() + safe_stop_ticks() + 2);
+}
+
+uint64_t ControlLoop::safe_stop_ticks() const noexcept {
+  return supervised_ ? supervisor_.config().ticks(supervisor_.config().ss1_ramp_s) : 1;
 }
 
 bool ControlLoop::enqueue(const LoopCommand& command) noexcept { return commands_.try_push(command); }
@@ -90,6 +118,7 @@ void ControlLoop::push(const Record& record) noexcept {
   if (options_.simulated_clock) {
     // Wait for the writer, unless the loop is being stopped (nobody may drain any more).
     while (!clock_->stop_requested()) {
+      if (watchdog_) watchdog_->beat();  // waiting for the writer is progress, not a hang
       sched_yield();
       if (ring_.try_push(record)) return;
     }
@@ -97,15 +126,140 @@ void ControlLoop::push(const Record& record) noexcept {
   dropped_.fetch_add(1, std::memory_order_relaxed);
 }
 
+void ControlLoop::push_event(EventRecord& event, uint64_t tick) noexcept {
+  event.tick = tick;
+  event.t_s = static_cast<double>(tick) * dt_s_;
+  scratch_.kind = RecordKind::kEvent;
+  push(scratch_);
+}
+
+void ControlLoop::safe_stop(bool ramp, uint64_t tick) noexcept {
+  if (supervised_) {
+    supervisor_.safe_stop(ramp, tick);
+  } else {
+    LoopCommand disable;
+    disable.kind = CommandKind::kEnable;
+    device_.apply(disable);
+  }
+  EventRecord& event = scratch_.event;
+  event = EventRecord{};
+  event.kind = EventKind::kSafeStop;
+  event.value = ramp ? 1 : 0;
+  push_event(event, tick);
+}
+
+ActuatorCommand ControlLoop::supervise(const ActuatorCommand& command, uint64_t tick) noexcept {
+  if (!supervised_) return command;
+  return supervisor_.finalize(frame_, command, tick, device_.enabled(), device_.homing());
+}
+
+void ControlLoop::show_written(const ActuatorCommand& written, Sample* sample) const noexcept {
+  // Flexos: the sample shows the torque the drive got, after the supervisor's clamp
+  // and safe state, not the controller's wish.
+  const SafetyConfig& config = supervisor_.config();
+  if (config.device != SafetyDevice::kFlexos) return;
+  for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
+    const ArmActuation& arm = written.arm[i];
+    ArmSample& out = sample->arm[i];
+    out.enabled = arm.motor_enabled;
+    out.tau_m_Nm = arm.motor_enabled ? arm.motor_torque_Nm : 0.0;
+    out.current_A = out.tau_m_Nm / config.torque_constant_Nm_per_A;
+  }
+}
+
+void ControlLoop::after_write(const ActuatorCommand& written, uint64_t tick) noexcept {
+  if (!supervised_) return;
+  FaultRecord fault;
+  while (supervisor_.pop_new_fault(&fault)) {
+    if ((fault.code == FaultCode::kSpindleSensorLost || fault.code == FaultCode::kSpindleEndstop) && fault.arm >= 0)
+      device_.position_lost(fault.arm == 0 ? Arm::kLeft : Arm::kRight);
+    scratch_.kind = RecordKind::kFault;
+    scratch_.fault = fault;
+    push(scratch_);
+  }
+  if (supervisor_.take_disable_request()) pending_disable_ = true;
+  // Disable the device only once the output is safe (an SS1 ramp needs the device's
+  // torque until it has reached 0), so that after `clear` it stays disabled.
+  bool motors_off = true;
+  for (const ArmActuation& arm : written.arm) motors_off = motors_off && !arm.motor_enabled;
+  if (pending_disable_ && motors_off) {
+    pending_disable_ = false;
+    LoopCommand disable;
+    disable.kind = CommandKind::kEnable;
+    device_.apply(disable);
+  }
+  if (was_homing_ && !device_.homing()) {
+    was_homing_ = false;
+    bool homed = true;
+    for (Arm arm : kArms) homed = homed && !device_.homing_required(arm);
+    EventRecord& event = scratch_.event;
+    event = EventRecord{};
+    event.kind = EventKind::kHome;
+    event.value = static_cast<double>(homed ? HomeState::kDone : HomeState::kFailed);
+    push_event(event, tick);
+  }
+}
+
 void ControlLoop::apply(const LoopCommand& command, uint64_t tick, bool* stop) noexcept {
   switch (command.kind) {
+    case CommandKind::kEnable:
+      if (command.flag && supervised_) {
+        if (const char* refusal = supervisor_.enable_refusal()) {
+          EventRecord& event = scratch_.event;
+          event = EventRecord{};
+          event.kind = EventKind::kEnableRefused;
+          copy_label(refusal, &event.label);
+          push_event(event, tick);
+          return;
+        }
+      }
+      device_.apply(command);
+      break;
     case CommandKind::kSetMode:
     case CommandKind::kSetLevel:
-    case CommandKind::kEnable:
     case CommandKind::kFeedForward:
     case CommandKind::kCalibrateImu:
       device_.apply(command);
       break;
+    case CommandKind::kEstop:
+      if (supervised_) {
+        supervisor_.estop(tick);
+      } else {
+        LoopCommand disable;
+        disable.kind = CommandKind::kEnable;
+        device_.apply(disable);
+      }
+      return;  // the fault record says it
+    case CommandKind::kClear: {
+      const bool cleared = supervised_ && supervisor_.clear(tick);
+      if (cleared) {
+        hal_.release_emergency_stop();
+        if (watchdog_) watchdog_->rearm();
+      }
+      EventRecord& event = scratch_.event;
+      event = EventRecord{};
+      event.kind = EventKind::kClear;
+      event.value = cleared ? 1 : 0;
+      push_event(event, tick);
+      return;
+    }
+    case CommandKind::kSafeStop:
+      safe_stop(command.flag, tick);
+      return;
+    case CommandKind::kHome: {
+      const bool allowed = !supervised_ || supervisor_.state() == SafetyState::kDisabled;
+      if (allowed) device_.apply(command);
+      was_homing_ = allowed && device_.homing();
+      EventRecord& event = scratch_.event;
+      event = EventRecord{};
+      event.kind = EventKind::kHome;
+      event.value = static_cast<double>(was_homing_ ? HomeState::kStart : HomeState::kFailed);
+      push_event(event, tick);
+      return;
+    }
+    case CommandKind::kSimFault:
+      hal_.apply(command);
+      return;
     case CommandKind::kSetParam: {
       params_.apply(command.param_index, command.value);
       const ParamBinding& binding = params_.bindings()[static_cast<size_t>(command.param_index)];
@@ -179,15 +333,30 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
     commands_.pop();
     if (*stop) return;
   }
+  if (const int request = safe_stop_request_.exchange(0, std::memory_order_acq_rel); request != 0)
+    safe_stop(request == 1, tick);
   hal_.read(&frame_);
+  if (supervised_) supervisor_.check_inputs(&frame_, tick, clock_->overruns());
   RingSink sink(*this);
-  const ActuatorCommand actuation = device_.update(frame_, tick, dt_s_, sink);
-  hal_.write(actuation);
+  ActuatorCommand actuation = device_.update(frame_, tick, dt_s_, sink);
+  hal_.tamper(&actuation);
+  const ActuatorCommand written = supervise(actuation, tick);
+  hal_.write(written);
+  after_write(written, tick);
 
   Sample& sample = status_.sample;
   sample.tick = tick;
   sample.t_s = static_cast<double>(tick) * dt_s_;
   device_.fill(&sample);
+  if (supervised_) {
+    show_written(written, &sample);
+    sample.state = supervisor_.state();
+    status_.safety = supervisor_.status();
+  } else {
+    sample.state = device_.enabled() ? SafetyState::kEnabled : SafetyState::kDisabled;
+    status_.safety.state = sample.state;
+  }
+  for (Arm arm : kArms) status_.safety.homing_required[static_cast<size_t>(index(arm))] = device_.homing_required(arm);
   for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
     const double effort_Nm = frame_.effort_Nm[i];
     sample.arm[i].effort_Nm = effort_Nm;
@@ -216,6 +385,10 @@ void ControlLoop::run() noexcept {
   uint64_t tick = 0;
   bool stop = false;
   while (!stop && clock_->wait_next(&tick)) {
+    if (watchdog_) {
+      watchdog_->set_idle(false);
+      watchdog_->beat();
+    }
     step(tick, &stop);
     if (!stop) status_.ticks_completed = tick + 1;  // a stop at tick T runs ticks 0..T-1
     status_.records_dropped = dropped_.load(std::memory_order_relaxed);
@@ -230,6 +403,7 @@ void ControlLoop::run() noexcept {
     status_.overruns = clock_->overruns();
     if (stop) status_.running = false;
     snapshot_.publish(status_);
+    if (watchdog_) watchdog_->set_idle(true);
     clock_->tick_done(tick);
   }
   scratch_.kind = RecordKind::kEnd;

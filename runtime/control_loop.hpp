@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "runtime/loop_stats.hpp"
@@ -15,9 +16,11 @@
 #include "runtime/rt_setup.hpp"
 #include "runtime/seqlock.hpp"
 #include "runtime/spsc_queue.hpp"
+#include "runtime/watchdog.hpp"
 #include "src/config/param_table.hpp"
 #include "src/devices/device.hpp"
 #include "src/hal/hal.hpp"
+#include "src/safety/supervisor.hpp"
 
 namespace exo {
 
@@ -58,6 +61,10 @@ struct LoopOptions {
   bool want_fifo = true;          ///< try SCHED_FIFO
   int fifo_priority = 80;
   bool want_mlock = true;         ///< try mlockall
+  /// The safety supervisor's thresholds. Without them (tests of the loop mechanics
+  /// with fake devices) the device's command goes to the backend unsupervised and no
+  /// watchdog runs; the program always gives them.
+  std::optional<SafetyConfig> safety;
 };
 
 class ControlLoop {
@@ -82,6 +89,17 @@ class ControlLoop {
   uint64_t completed() const noexcept;
   /// Fast mode: lets the loop run every tick below `tick`.
   void set_horizon(uint64_t tick) noexcept;
+  /// From any thread (the signal watcher): a safe stop at the next tick — SS1 ramp /
+  /// HOLD (`ramp`) or STO at once — then disabled; applied without the command queue
+  /// (whose producer is the console). In --fast it also lets the loop run the ramp.
+  /// Lock-free.
+  void request_safe_stop(bool ramp) noexcept;
+  /// Ticks a safe stop with ramp takes (SS1 ramp; 1 without a supervisor).
+  uint64_t safe_stop_ticks() const noexcept;
+  /// The watchdog's cuts since start (0 without a supervisor). Thread-safe.
+  uint64_t watchdog_trips() const noexcept { return watchdog_ ? watchdog_->trips() : 0; }
+  /// Wall time the watchdog saw the loop stuck before its latest cut, ns. Thread-safe.
+  int64_t watchdog_detect_ns() const noexcept { return watchdog_ ? watchdog_->last_detect_ns() : 0; }
   /// Blocks (console side) until completed() >= tick or the loop ended.
   void wait_completed(uint64_t tick) const noexcept;
   bool running() const noexcept { return running_.load(std::memory_order_acquire); }
@@ -104,6 +122,11 @@ class ControlLoop {
   void step(uint64_t tick, bool* stop) noexcept;
   void apply(const LoopCommand& command, uint64_t tick, bool* stop) noexcept;
   void push(const Record& record) noexcept;
+  void push_event(EventRecord& event, uint64_t tick) noexcept;
+  void safe_stop(bool ramp, uint64_t tick) noexcept;
+  ActuatorCommand supervise(const ActuatorCommand& command, uint64_t tick) noexcept;
+  void after_write(const ActuatorCommand& written, uint64_t tick) noexcept;
+  void show_written(const ActuatorCommand& written, Sample* sample) const noexcept;
 
   Device& device_;
   Hal& hal_;
@@ -122,7 +145,13 @@ class ControlLoop {
   LoopClock* clock_ = nullptr;
   RtGrant grant_;
   std::thread thread_;
+  std::unique_ptr<Watchdog> watchdog_;
+  std::atomic<int> safe_stop_request_{0};  ///< 0 none, 1 with ramp, 2 at once
   // Loop-thread state (touched only by the loop thread after start).
+  Supervisor supervisor_;
+  bool supervised_ = false;
+  bool pending_disable_ = false;  ///< disable the device once the output is in its safe state
+  bool was_homing_ = false;
   LoopStatus status_;
   SensorFrame frame_;
   Record scratch_;

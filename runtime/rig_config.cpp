@@ -2,6 +2,11 @@
 
 #include <iterator>
 
+#include "src/devices/flexos/flexos_device.hpp"
+#include "src/devices/hpulse/hpulse_device.hpp"
+#include "src/hal/sim/flexos_sim_hal.hpp"
+#include "src/hal/sim/sim_hal.hpp"
+
 namespace exo {
 namespace {
 
@@ -36,6 +41,18 @@ Status configure_rig(const Profile& profile, Device* device, Hal* hal, ParamTabl
   if (!safety.ok()) return safety.status();
   runtime->safety = safety.value();
   return Status::Ok();
+}
+
+std::unique_ptr<SimulatedRig> make_simulated_rig(const std::string& device, uint64_t seed) {
+  auto rig = std::make_unique<SimulatedRig>();
+  if (device == "flexos") {
+    rig->device = std::make_unique<FlexosDevice>();
+    rig->hal = std::make_unique<FlexosSimHal>(seed);
+  } else {
+    rig->device = std::make_unique<HpulseDevice>();
+    rig->hal = std::make_unique<SimHal>(seed);
+  }
+  return rig;
 }
 
 }  // namespace exo

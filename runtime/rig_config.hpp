@@ -3,6 +3,9 @@
 /// Configuring a device and its hardware backend from one profile, the one way the
 /// program and its benchmarks do it: the device registers its keys, then the backend,
 /// then the runtime's own, and every key is bound once with none unknown. Not real-time.
+#include <memory>
+#include <string>
+
 #include "src/config/param_table.hpp"
 #include "src/config/profile.hpp"
 #include "src/devices/device.hpp"
@@ -32,5 +35,22 @@ struct RuntimeParams {
 /// device.configure, hal.configure, runtime keys, bind, then the safety config's
 /// cross-key checks. On error the pieces must be discarded (some may be configured).
 Status configure_rig(const Profile& profile, Device* device, Hal* hal, ParamTable* params, RuntimeParams* runtime);
+
+/// A device and its simulated hardware, configured from one profile (configure_rig).
+/// Stays where it was made (bound parameters point into it).
+struct SimulatedRig {
+  std::unique_ptr<Device> device;
+  std::unique_ptr<Hal> hal;
+  RuntimeParams runtime;
+  ParamTable params;
+
+  Status configure(const Profile& profile) {
+    return configure_rig(profile, device.get(), hal.get(), &params, &runtime);
+  }
+};
+
+/// An unconfigured rig for "hpulse" or "flexos" (anything else: H-PULSE); `seed`
+/// drives the simulator. Not real-time.
+std::unique_ptr<SimulatedRig> make_simulated_rig(const std::string& device, uint64_t seed);
 
 }  // namespace exo

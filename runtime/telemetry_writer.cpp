@@ -6,6 +6,8 @@
 #include <cmath>
 #include <utility>
 
+#include "src/telemetry/flight_recorder.hpp"
+
 namespace exo {
 namespace {
 
@@ -33,6 +35,8 @@ struct TelemetryWriter::Stream {
   uint64_t written = 0;          ///< lines the sink accepted
   bool failed = false;
   std::string message;
+  /// A decimated recording's flight recorder (null: the stream is never held back).
+  std::unique_ptr<FlightRecorder> recorder;
 
   // Drain side only (the thread running drain_pass()).
   std::unique_ptr<Sink> sink;
@@ -96,6 +100,7 @@ int TelemetryWriter::add_stream(std::unique_ptr<Sink> sink, const StreamConfig& 
     stream->divisor = static_cast<uint64_t>(std::llround(loop_rate_Hz_ / config.rate_Hz));
   }
   stream->name = sink->describe();
+  const bool live = sink->live();
   stream->sink = std::move(sink);
   if (!header_line.empty()) {
     if (header_line.back() != '\n') header_line.push_back('\n');
@@ -103,6 +108,11 @@ int TelemetryWriter::add_stream(std::unique_ptr<Sink> sink, const StreamConfig& 
     stream->pending_records = 1;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  const bool recorder_on = recorder_before_ticks_ > 0 || recorder_after_ticks_ > 0;
+  if (recorder_on && config.samples && stream->divisor > 1 && !live) {
+    stream->recorder = std::make_unique<FlightRecorder>(stream->divisor, config.fields,
+                                                        recorder_before_ticks_, recorder_after_ticks_);
+  }
   stream->id = next_id_++;
   streams_.push_back(std::move(stream));
   return streams_.back()->id;
@@ -125,6 +135,22 @@ void TelemetryWriter::stop_all(uint64_t stop_tick) {
     if (stream->state != Stream::State::kOpen) continue;
     stream->config.stop_tick = std::min(stream->config.stop_tick, stop_tick);
   }
+}
+
+void TelemetryWriter::set_flight_recorder(double before_s, double after_s) {
+  const auto ticks = [this](double seconds) -> uint64_t {
+    if (!std::isfinite(seconds) || seconds <= 0) return 0;
+    return static_cast<uint64_t>(std::llround(seconds * loop_rate_Hz_));
+  };
+  std::lock_guard<std::mutex> lock(mutex_);
+  recorder_before_ticks_ = ticks(before_s);
+  recorder_after_ticks_ = ticks(after_s);
+}
+
+RecorderWindow TelemetryWriter::flight_recorder() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return {static_cast<double>(recorder_before_ticks_) / loop_rate_Hz_,
+          static_cast<double>(recorder_after_ticks_) / loop_rate_Hz_};
 }
 
 std::vector<StreamInfo> TelemetryWriter::list() const {
@@ -187,7 +213,10 @@ size_t TelemetryWriter::drain_pass(bool shutdown) {
         stream->message = stream->io_status.message();
         failures.emplace_back(stream->id, stream->message);
       }
-      if (stream->io_close || !stream->io_status.ok()) stream->state = Stream::State::kClosed;
+      if (stream->io_close || !stream->io_status.ok()) {
+        stream->state = Stream::State::kClosed;
+        stream->recorder.reset();
+      }
     }
     io_streams_.clear();
     if (!failures.empty()) on_failure = on_failure_;
@@ -220,6 +249,13 @@ void TelemetryWriter::dispatch(const Record& record) {
       note_tick(sample.tick);
       for (const auto& stream : streams_) {
         if (!in_window(*stream, sample.tick) || !stream->config.samples) continue;
+        if (stream->recorder != nullptr) {
+          RecorderOutput out{&stream->pending};
+          stream->recorder->sample(sample, &out);
+          stream->pending_records += out.lines;
+          stream->samples += out.samples;
+          continue;
+        }
         if (sample.tick % stream->divisor != 0) continue;
         encode_sample(sample, sample.tick / stream->divisor, stream->config.fields,
                       &stream->pending);
@@ -232,16 +268,22 @@ void TelemetryWriter::dispatch(const Record& record) {
       note_tick(record.window.tick);
       for (const auto& stream : streams_) {
         if (!in_window(*stream, record.window.tick) || !stream->config.windows) continue;
-        encode_window(record.window, &stream->pending);
-        ++stream->pending_records;
+        encode_window(record.window, line_for(*stream));
       }
       break;
     case RecordKind::kEvent:
       note_tick(record.event.tick);
       for (const auto& stream : streams_) {
         if (!in_window(*stream, record.event.tick, /*event=*/true) || !stream->config.events) continue;
-        encode_event(record.event, &stream->pending);
-        ++stream->pending_records;
+        encode_event(record.event, line_for(*stream));
+      }
+      break;
+    case RecordKind::kFault:
+      note_tick(record.fault.tick);
+      for (const auto& stream : streams_) {
+        if (stream->recorder != nullptr) stream->recorder->fault(record.fault.tick);
+        if (!in_window(*stream, record.fault.tick, /*event=*/true)) continue;
+        encode_fault(record.fault, line_for(*stream));
       }
       break;
     case RecordKind::kEnd:
@@ -281,13 +323,27 @@ void TelemetryWriter::report_drops() {
     if (stream->state != Stream::State::kOpen || last_tick_ < stream->config.start_tick) {
       continue;
     }
-    encode_drops(last_t_s(), fresh, total, &stream->pending);
-    ++stream->pending_records;
+    encode_drops(last_t_s(), fresh, total, line_for(*stream));
     stream->dropped += fresh;
   }
 }
 
+std::string* TelemetryWriter::line_for(Stream& stream) {
+  if (stream.recorder != nullptr) {
+    if (std::string* held = stream.recorder->line()) return held;
+  }
+  ++stream.pending_records;
+  return &stream.pending;
+}
+
 void TelemetryWriter::end_stream(Stream& stream, EndReason reason, double t_s) {
+  if (stream.recorder != nullptr) {
+    RecorderOutput out{&stream.pending};
+    stream.recorder->release_all(&out);
+    stream.pending_records += out.lines;
+    stream.samples += out.samples;
+    stream.recorder.reset();
+  }
   encode_end(t_s, reason, stream.samples, stream.dropped, &stream.pending);
   ++stream.pending_records;
   stream.state = Stream::State::kClosing;

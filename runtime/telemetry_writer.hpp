@@ -47,6 +47,12 @@ struct StreamInfo {
   std::string message;           ///< the sink's error when failed
 };
 
+/// The flight recorder's window around a fault, s (both 0: off).
+struct RecorderWindow {
+  double before_s = 0;
+  double after_s = 0;
+};
+
 /// Drains a SpscQueue<Record> (the consumer end) into streams. Not real-time.
 /// start(), stop() and drain_now() are for the one thread that owns the writer;
 /// add_stream(), stop_stream(), stop_all() and list() may be called from any thread.
@@ -58,6 +64,17 @@ struct StreamInfo {
 /// of the stream (`trial ...; telemetry stop` keeps the trial's end); once per drain pass, a drops record
 /// when the loop's drop counter rose; an end record when the loop stops (kEnd), the
 /// stop tick is reached (at once if the loop has already ended), or the writer stops.
+/// Every stream writes fault records (kFault) whose tick is in [start_tick, stop_tick],
+/// whatever it selects.
+///
+/// Flight recorder (set_flight_recorder()): a recording (a sink that is not live())
+/// whose samples are decimated (rate below the loop rate) also gets, around each fault,
+/// every sample from before_s before the fault's tick to after_s after it, off-grid ones
+/// marked "recorder":true; for that its output is held back by before_s (a bounded
+/// buffer of before_s × loop rate samples, src/telemetry/flight_recorder.hpp) and
+/// written in tick order. Live streams (stdout) and full-rate streams are never delayed.
+/// An end record (loop stop, stream stop, writer stop) releases what is held first.
+///
 /// A stream whose sink fails is closed with the sink's message and the others go on;
 /// the lines the sink refused are dropped (a sink takes whole lines only, so what it
 /// did write ends at a complete line), list() shows the stream failed, and the
@@ -105,6 +122,13 @@ class TelemetryWriter {
   bool stop_stream(int id, uint64_t stop_tick);
   /// stop_stream() for every open stream.
   void stop_all(uint64_t stop_tick);
+  /// Turns the flight recorder on for the recordings added from now on: before_s and
+  /// after_s (s) of full-rate samples around each fault; both 0 (the default) turns it
+  /// off, a negative or non-finite value counts as 0. Not real-time; call it before
+  /// start().
+  void set_flight_recorder(double before_s, double after_s);
+  /// The window in force, in whole ticks (what a recording's header reports).
+  RecorderWindow flight_recorder() const;
   /// Every stream added so far, open or stopped, by id.
   std::vector<StreamInfo> list() const;
   /// Replaces the failure handler (empty: none). It is called once per failed stream,
@@ -124,6 +148,8 @@ class TelemetryWriter {
   /// an event record is taken at the stop tick too.
   bool in_window(Stream& stream, uint64_t tick, bool event = false);
   void note_tick(uint64_t tick);
+  /// Where the stream's next non-sample line goes (behind its held samples, if any).
+  std::string* line_for(Stream& stream);
   void report_drops();
   void end_stream(Stream& stream, EndReason reason, double t_s);
   double last_t_s() const;
@@ -139,6 +165,8 @@ class TelemetryWriter {
   uint64_t last_tick_ = 0;       ///< tick of the last record seen; guarded by mutex_
   bool loop_ended_ = false;      ///< kEnd was the last record seen; guarded by mutex_
   uint64_t reported_drops_ = 0;  ///< drop count at the last drops report; guarded
+  uint64_t recorder_before_ticks_ = 0;  ///< flight recorder window, ticks; guarded by mutex_
+  uint64_t recorder_after_ticks_ = 0;   ///< guarded by mutex_
   FailureHandler on_failure_;    // guarded by mutex_
 
   std::vector<Stream*> io_streams_;  ///< streams with output this pass (drain side only)

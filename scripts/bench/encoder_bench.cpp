@@ -14,7 +14,7 @@ namespace {
 
 constexpr const char* kArmFields[] = {"theta_deg", "theta_dot_dps", "level_cmd", "level",
                                       "spring_mm", "tau_Nm", "effort_Nm", "load_kg"};
-constexpr int kTopLevelValues = 5;  // type, v, t, seq, mode
+constexpr int kTopLevelValues = 6;  // type, v, t, seq, mode, state
 
 nlohmann::json sample_json(const Sample& sample, uint64_t seq) {
   nlohmann::json j;
@@ -23,6 +23,7 @@ nlohmann::json sample_json(const Sample& sample, uint64_t seq) {
   j["t"] = sample.t_s;
   j["seq"] = seq;
   j["mode"] = mode_name(sample.mode);
+  j["state"] = safety_state_name(sample.state);
   for (Arm arm : kArms) {
     const ArmSample& a = sample.arm[static_cast<size_t>(index(arm))];
     nlohmann::json side;

@@ -12,7 +12,15 @@ Status HpulseRig::configure(const Profile& profile) {
 
 void HpulseRig::apply_scenario(const Scenario& scenario) {
   hal.apply(sine_command(scenario));
+  device.apply(enable_command());
   device.apply(adaptive_mode_command());
+}
+
+LoopCommand enable_command() {
+  LoopCommand command;
+  command.kind = CommandKind::kEnable;
+  command.flag = true;
+  return command;
 }
 
 LoopCommand sine_command(const Scenario& scenario) {
@@ -39,6 +47,8 @@ LoopOptions fast_loop_options(const Profile& profile) {
   options.overrun_policy = OverrunPolicy::kCatchUp;
   options.want_fifo = false;
   options.want_mlock = false;
+  // Supervised, as the program runs it (the shipped profile's thresholds).
+  if (Result<SafetyConfig> safety = safety_config_from_profile(profile); safety.ok()) options.safety = safety.value();
   return options;
 }
 

@@ -46,6 +46,7 @@ struct HpulseRig {
 /// The scenario as loop commands due at tick 0 (sine first, then the mode).
 LoopCommand sine_command(const Scenario& scenario);
 LoopCommand adaptive_mode_command();
+LoopCommand enable_command();
 
 /// Loop options of `exoctl --fast` (main.cpp): simulated clock, catch-up policy, no
 /// SCHED_FIFO, no mlockall.

@@ -85,6 +85,7 @@ LoopRun run_loop(Device& device, Hal& hal, const ParamTable& params, const Profi
     }
   }
   loop.enqueue(sine_command(scenario));
+  loop.enqueue(enable_command());
   loop.enqueue(adaptive_mode_command());
 
   const std::set<long> before_writer = thread_ids();

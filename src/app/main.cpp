@@ -22,6 +22,7 @@
 #include <optional>
 #include <thread>
 
+#include "commands/prompt.hpp"
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
 #include "commands/line_source.hpp"
@@ -32,7 +33,9 @@
 #include "exo/version.hpp"
 #include "runtime/control_loop.hpp"
 #include "runtime/rig_config.hpp"
+#include "runtime/soak_campaign.hpp"
 #include "runtime/telemetry_writer.hpp"
+#include "src/core/wall_clock.hpp"
 #include "src/devices/hpulse/hpulse_config.hpp"
 #include "src/devices/flexos/flexos_device.hpp"
 #include "src/devices/hpulse/hpulse_device.hpp"
@@ -91,7 +94,7 @@ std::string history_path(const Options& options) {
 /// Now, or the time SOURCE_DATE_EPOCH gives (whole seconds since 1970, the
 /// reproducible-builds convention), so that two runs can give the same bytes.
 std::string wall_time_utc() {
-  std::time_t now = std::time(nullptr);
+  std::time_t now = static_cast<std::time_t>(realtime_now_ns() / 1'000'000'000);
   if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != '\0') {
     char* end = nullptr;
     const long long seconds = std::strtoll(epoch, &end, 10);
@@ -167,12 +170,44 @@ constexpr auto kProtocolStopPoll = std::chrono::milliseconds(20);
 // exit code of the signal instead of returning its own.
 std::atomic<int> g_stopping_signal{0};
 constexpr auto kStoppingPoll = std::chrono::milliseconds(50);
+// A signal's safe stop waits for the SS1 ramp plus this much wall time, polling.
+constexpr auto kSafeStopMargin = std::chrono::milliseconds(100);
+constexpr auto kSafeStopPoll = std::chrono::milliseconds(2);
 
-[[noreturn]] void stop_now(int signal_number) {
+/// Brings the running loop to a safe stop: SS1 (Flexos) / HOLD (H-PULSE) through the
+/// supervisor, waiting at most the ramp plus kSafeStopMargin of wall time; a second
+/// signal meanwhile cuts the torque at once (STO). True when the ramp was skipped.
+bool safe_stop(ControlLoop& loop, const sigset_t& set) {
+  const uint64_t requested_at = loop.completed();
+  loop.request_safe_stop(true);
+  const uint64_t ramp_ticks = loop.safe_stop_ticks();
+  const auto ramp = std::chrono::duration<double>(static_cast<double>(ramp_ticks) / loop.rate_Hz());
+  const auto deadline = std::chrono::steady_clock::now() + ramp + kSafeStopMargin;
+  const timespec poll{0, std::chrono::nanoseconds(kSafeStopPoll).count()};
+  while (loop.running() && loop.completed() < requested_at + ramp_ticks + 2 &&
+         std::chrono::steady_clock::now() < deadline) {
+    if (sigtimedwait(&set, nullptr, &poll) > 0) {
+      loop.request_safe_stop(false);
+      const uint64_t at = loop.completed();
+      const auto sto_deadline = std::chrono::steady_clock::now() + kSafeStopMargin;
+      while (loop.running() && loop.completed() < at + 2 && std::chrono::steady_clock::now() < sto_deadline)
+        std::this_thread::sleep_for(kSafeStopPoll);
+      return true;
+    }
+  }
+  return false;
+}
+
+[[noreturn]] void stop_now(int signal_number, const sigset_t& set) {
   g_stopping_signal.store(signal_number);
-  if (ControlLoop* loop = g_loop.load()) loop->stop();
+  bool skipped = false;
+  if (ControlLoop* loop = g_loop.load()) {
+    if (loop->running()) skipped = safe_stop(*loop, set);
+    loop->stop();
+  }
   if (TelemetryWriter* writer = g_writer.load()) writer->stop();
-  std::cerr << "exoctl: " << (signal_number == SIGINT ? "interrupted" : "terminated") << "; loop stopped\n";
+  std::cerr << "exoctl: " << (signal_number == SIGINT ? "interrupted" : "terminated") << "; "
+            << (skipped ? "torque off at once (second signal)" : "safe stop") << ", loop stopped\n";
   std::_Exit(signal_number == SIGINT ? kExitSigint : kExitSigterm);
 }
 
@@ -201,43 +236,16 @@ void watch_signals() {
       Context* context = g_context.load();
       if (context != nullptr && context->protocol_running.load() && protocol_stopped(*context, signal_number, set))
         continue;
-      stop_now(signal_number);
+      stop_now(signal_number, set);
     }
   }).detach();
 }
 
-/// The whole check of a profile for an H-PULSE session: a scratch device and simulator
-/// configured from it, every key bound, no key unknown.
-/// A device and its (simulated) hardware, configured from one profile: both register
-/// their keys, then the runtime's, then every key is bound once and none is unknown.
-struct Rig {
-  std::unique_ptr<Device> device;
-  std::unique_ptr<Hal> hal;
-  RuntimeParams runtime;
-  ParamTable params;
-
-  Status configure(const Profile& profile) {
-    return configure_rig(profile, device.get(), hal.get(), &params, &runtime);
-  }
-};
-
-template <class DeviceType, class HalType>
-std::unique_ptr<Rig> make_rig(uint64_t seed) {
-  auto rig = std::make_unique<Rig>();
-  rig->device = std::make_unique<DeviceType>();
-  rig->hal = std::make_unique<HalType>(seed);
-  return rig;
-}
-
-std::unique_ptr<Rig> make_rig(const std::string& device, uint64_t seed) {
-  return device == "flexos" ? make_rig<FlexosDevice, FlexosSimHal>(seed) : make_rig<HpulseDevice, SimHal>(seed);
-}
-
-/// The whole check of a profile before `set` or `profile load`: a scratch rig configured from it.
-template <class DeviceType, class HalType>
-Status check_profile_for(const Profile& profile) {
-  return make_rig<DeviceType, HalType>(0)->configure(profile);
-}
+/// The whole check of a profile before `set` or `profile load`: a scratch rig of the
+/// session's device configured from it (every key bound once, none unknown, the
+/// safety checks).
+Status check_hpulse_profile(const Profile& profile) { return make_simulated_rig("hpulse", 0)->configure(profile); }
+Status check_flexos_profile(const Profile& profile) { return make_simulated_rig("flexos", 0)->configure(profile); }
 
 int run_console(const Options& options) {
   if (int code = check_device(options.device); code != kExitOk) return code;
@@ -247,7 +255,7 @@ int run_console(const Options& options) {
   std::optional<TaskLibrary> tasks;
   if (int code = load_tasks(options, profile, &tasks); code != kExitOk) return code;
 
-  std::unique_ptr<Rig> rig = make_rig(options.device, options.seed);
+  std::unique_ptr<SimulatedRig> rig = make_simulated_rig(options.device, options.seed);
   Device& device = *rig->device;
   Hal& hal = *rig->hal;
   const ParamTable& params = rig->params;
@@ -263,11 +271,11 @@ int run_console(const Options& options) {
   // A simulated clock runs flat out: SCHED_FIFO would let it starve the console's core.
   loop_options.want_fifo = !options.no_rt && !options.fast;
   loop_options.want_mlock = !options.no_rt && !options.fast;
+  loop_options.safety = rig->runtime.safety;
   ControlLoop loop(device, hal, params, loop_options);
   TelemetryWriter writer(loop.ring(), loop.dropped(), loop_options.rate_Hz);
 
-  const ProfileCheck check = options.device == "flexos" ? &check_profile_for<FlexosDevice, FlexosSimHal>
-                                                        : &check_profile_for<HpulseDevice, SimHal>;
+  const ProfileCheck check = options.device == "flexos" ? &check_flexos_profile : &check_hpulse_profile;
   Context context(loop, writer, params, profile, check, options.seed);
   context.start_wall_time = wall_time_utc();
   context.profile_path = profile.source;
@@ -282,6 +290,7 @@ int run_console(const Options& options) {
   g_loop = &loop;
   g_writer = &writer;
   g_context = &context;
+  writer.set_flight_recorder(rig->runtime.safety.recorder_before_s, rig->runtime.safety.recorder_after_s);
   writer.start();
   loop.start();
 
@@ -309,7 +318,7 @@ int run_console(const Options& options) {
   } else if (stdin_is_terminal()) {
     auto prompt = [&context] {
       const bool colour = colour_enabled(STDERR_FILENO);
-      std::string text = context.device_name() + " " + mode_name(context.mode);
+      const std::string text = prompt_text(context);
       return colour ? "\1\x1b[1;36m\1" + text + "\1\x1b[0m\1> " : text + "> ";
     };
     EditLineOptions edit;
@@ -390,6 +399,17 @@ int main(int argc, char** argv) {
   arm_torque_app->prefix_command();
   arm_torque_app->add_option("--profile", arm_torque_profile, "flexos profile with the arm model constants");
 
+  SoakOptions soak_options;
+  std::string soak_inject = "none";
+  std::string soak_profile;
+  CLI::App* soak = app.add_subcommand(
+      "soak", "hours of simulated use in --fast, with random faults injected: a report of the safety supervisor");
+  soak->add_option("--device", soak_options.device, "hpulse or flexos")->capture_default_str();
+  soak->add_option("--hours", soak_options.hours, "simulated hours")->capture_default_str()->check(CLI::PositiveNumber);
+  soak->add_option("--seed", soak_options.seed, "seed of the faults, the subject and the sensors")->capture_default_str();
+  soak->add_option("--inject", soak_inject, "random or none")->capture_default_str()->check(CLI::IsMember({"random", "none"}));
+  soak->add_option("--profile", soak_profile, "device profile (default: profiles/DEVICE.json)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -412,6 +432,16 @@ int main(int argc, char** argv) {
     return run_replay(config->algo, replay_options, std::cout, std::cerr);
   }
   if (report->parsed()) return run_report(report_options, std::cout, std::cerr);
+  if (soak->parsed()) {
+    if (int code = check_device(soak_options.device); code != kExitOk) return code;
+    Options profile_options;
+    profile_options.device = soak_options.device;
+    profile_options.profile = soak_profile;
+    Profile profile;
+    if (int code = load_device_profile(profile_options, &profile); code != kExitOk) return code;
+    soak_options.inject = soak_inject == "random";
+    return run_soak(profile, soak_options, std::cout, std::cerr);
+  }
   if (arm_torque_app->parsed()) {
     Options profile_options;
     profile_options.device = "flexos";

@@ -18,6 +18,9 @@ struct ArmActuation {
   /// `spindle.quick_stop_mm_per_s2`) and keep the present pre-tension. Overrides
   /// spindle_enabled.
   bool spindle_quick_stop = false;
+  /// H-PULSE homing: the drive sets its position encoder to 0 mm where the spindle is
+  /// now (on its home switch), as servo drives do when they home.
+  bool spindle_set_zero = false;
   /// Flexos: motor torque command (after the final clamp), N·m.
   double motor_torque_Nm = 0.0;
   /// Flexos: false = safe torque off (zero current, drive disabled).

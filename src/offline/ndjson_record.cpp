@@ -27,7 +27,8 @@ void reset(RecordFields* fields) {
   for (JsonField* field :
        {&fields->type, &fields->t, &fields->event, &fields->label, &fields->arm, &fields->level,
         &fields->trial, &fields->trials, &fields->subject, &fields->condition, &fields->task,
-        &fields->load_kg, &fields->seconds, &fields->state}) {
+        &fields->load_kg, &fields->seconds, &fields->state, &fields->tick, &fields->code,
+        &fields->sensor, &fields->value, &fields->reaction, &fields->recorder}) {
     reset(field);
   }
   for (ArmFields& arm : fields->arms) reset(&arm);
@@ -49,6 +50,12 @@ JsonField* top_member(RecordFields* fields, std::string_view key) {
   if (key == "load_kg") return &fields->load_kg;
   if (key == "seconds") return &fields->seconds;
   if (key == "state") return &fields->state;
+  if (key == "tick") return &fields->tick;
+  if (key == "code") return &fields->code;
+  if (key == "sensor") return &fields->sensor;
+  if (key == "value") return &fields->value;
+  if (key == "reaction") return &fields->reaction;
+  if (key == "recorder") return &fields->recorder;
   return nullptr;
 }
 
@@ -182,8 +189,10 @@ class FastScanner {
       field->kind = Kind::kNumber;
     } else if (literal("null")) {
       field->kind = Kind::kNull;
-    } else if (literal("true") || literal("false")) {
-      field->kind = Kind::kOther;
+    } else if (literal("true")) {
+      field->kind = Kind::kTrue;
+    } else if (literal("false")) {
+      field->kind = Kind::kFalse;
     } else {
       return false;
     }
@@ -252,6 +261,8 @@ void assign(const nlohmann::json& value, JsonField* field) {
     field->text = value.get_ref<const std::string&>();
   } else if (value.is_object()) {
     field->kind = Kind::kObject;
+  } else if (value.is_boolean()) {
+    field->kind = value.get<bool>() ? Kind::kTrue : Kind::kFalse;
   } else {
     field->kind = Kind::kOther;
   }

@@ -16,7 +16,8 @@ namespace exo {
 
 /// One member's value, as far as the offline tools care.
 struct JsonField {
-  enum class Kind : uint8_t { kAbsent, kNull, kNumber, kString, kObject, kOther };
+  /// kOther: an array.
+  enum class Kind : uint8_t { kAbsent, kNull, kNumber, kString, kObject, kTrue, kFalse, kOther };
   Kind kind = Kind::kAbsent;
   double number = 0;  ///< when kNumber
   std::string text;   ///< when kString
@@ -39,12 +40,18 @@ struct ArmFields {
 
 /// Top-level members: `type`, `t`, `event`, `label` (events), `arm`, `level`
 /// (windows), the trial and protocol event members (`trial`, `trials`, `subject`,
-/// `condition`, `task`, `load_kg`, `seconds`, `state`) and the two arm objects; all
-/// other members are ignored.
+/// `condition`, `task`, `load_kg`, `seconds`, `state`), the fault members (`tick`,
+/// `code`, `sensor`, `value`, `reaction`; `arm`), a sample's `recorder` and the two
+/// arm objects; all other members are ignored.
 struct RecordFields {
   JsonField type, t, event, label, arm, level;
   JsonField trial, trials, subject, condition, task, load_kg, seconds, state;
+  JsonField tick, code, sensor, value, reaction, recorder;
   std::array<ArmFields, kArmCount> arms;
+
+  /// A sample the flight recorder added between two samples of the stream's rate
+  /// ("recorder":true): readers that need an even rate skip it.
+  bool recorder_sample() const { return recorder.is(JsonField::Kind::kTrue); }
 };
 
 /// Parses one line holding one JSON object. On failure returns false and sets *error

@@ -26,7 +26,7 @@ class NdjsonTraceReader {
       if (!parse_record(line, &fields_, &problem)) return finish(problem);
       if (!fields_.type.is(Kind::kString)) return finish("record without a string 'type'");
       if (fields_.type.text == "sample") {
-        problem = sample();
+        if (!fields_.recorder_sample()) problem = sample();
       } else if (fields_.type.text == "event" && fields_.event.is(Kind::kString) &&
                  fields_.event.text == "mark") {
         problem = mark();

@@ -9,6 +9,7 @@
 #include "src/offline/line_reader.hpp"
 #include "src/offline/ndjson_record.hpp"
 #include "src/offline/quantile.hpp"
+#include "src/offline/report_faults.hpp"
 #include "src/offline/report_tables.hpp"
 #include "src/offline/text_util.hpp"
 #include "src/offline/trial_stats.hpp"
@@ -176,6 +177,7 @@ struct Report {
   std::vector<AssistRow> assist;
   std::optional<std::string> baseline;
   size_t incomplete = 0;
+  std::vector<FaultRow> faults;
 };
 
 std::string format_text(const Report& r) {
@@ -183,6 +185,7 @@ std::string format_text(const Report& r) {
   if (!r.levels.empty()) sections.push_back(format_level_table(r.levels));
   if (!r.effort.empty()) sections.push_back(format_effort_table(r.effort, r.baseline));
   if (!r.assist.empty()) sections.push_back(format_assist_table(r.assist));
+  if (!r.faults.empty()) sections.push_back(format_fault_table(r.faults));
   if (!r.marks.empty()) {
     const std::string table = format_report_table(r.marks);
     sections.insert(sections.begin(),
@@ -262,7 +265,8 @@ std::string format_json(const Report& r) {
                        {"effort", effort},
                        {"assistance", assist},
                        {"trials", trials},
-                       {"incomplete_trials", r.incomplete}};
+                       {"incomplete_trials", r.incomplete},
+                       {"faults", fault_rows_json(r.faults)}};
   return dump(report);
 }
 
@@ -316,6 +320,7 @@ int run_report(const ReportOptions& options, std::ostream& out, std::ostream& er
   std::string problem;
   std::string_view line;
   size_t trial_events = 0;
+  std::vector<FaultRow> faults;
   const auto fail = [&](const std::string& message) {
     err << reader.where() << ": " << message << '\n';
     return kExitDataErr;
@@ -332,8 +337,14 @@ int run_report(const ReportOptions& options, std::ostream& out, std::ostream& er
       if (!problem.empty()) return fail(problem);
       builder.window(*arm, fields.level.number);
       collector.window(*arm, fields.level.number);
+    } else if (type == "fault") {
+      const auto fault = fault_row(fields, &problem);
+      if (!fault) return fail(problem);
+      faults.push_back(*fault);
     } else if (type == "sample") {
-      if (!collector.open()) continue;
+      // Flight recorder samples are left out: the trial statistics weigh each sample
+      // of the recording's own rate alike.
+      if (!collector.open() || fields.recorder_sample()) continue;
       problem = number_problem(fields.t, "sample 't'");
       if (!problem.empty()) return fail(problem);
       for (Arm arm : kArms) {
@@ -378,8 +389,9 @@ int run_report(const ReportOptions& options, std::ostream& out, std::ostream& er
   report.effort = effort_rows(report.trials, report.baseline);
   report.assist = assist_rows(report.trials, report.baseline);
   report.incomplete = collector.incomplete();
+  report.faults = std::move(faults);
   if (report.marks.empty() && report.levels.empty() && report.effort.empty() &&
-      report.assist.empty()) {
+      report.assist.empty() && report.faults.empty()) {
     err << options.input
         << (trial_events == 0 ? ": no window records\n"
                               : ": no window records and no trial with window or sample records\n");

@@ -6,7 +6,8 @@
 /// (`trial_start` / `trial_end` events), the per-task level table (the H-PULSE
 /// paper's Fig. 4), the simulated effort per condition and task with its change
 /// against the baseline condition, and the assistance share and tracking delay per
-/// condition and task (trial_stats.hpp, report_tables.hpp).
+/// condition and task (trial_stats.hpp, report_tables.hpp); and the faults the safety
+/// supervisor latched (report_faults.hpp).
 ///
 /// Windows belong to the stretch since the last mark before them; windows before any
 /// mark go under kStartLabel. Stretches with the same label are pooled.
@@ -81,11 +82,14 @@ inline constexpr std::string_view kEffortModelNote =
 /// `level`; "type":"event" records: `mark` (`label`), `trial_start` / `trial_end`
 /// (`trial`, `trials`, `subject`, `condition`, `task`, `load_kg`), `protocol` (`state`
 /// abort or interrupt drops the open trial); "type":"sample" records within trials:
-/// per arm `level`, `tau_Nm`, `tau_des_Nm`, `tau_j_Nm`, `effort_Nm`; others skipped)
-/// and writes the report to `out`: the mark table, then the trial tables that have
-/// rows, each after a blank line and its title lines. Errors go to `err` as one line;
-/// returns kExitOk, kExitDataErr ("FILE:LINE: ..."; also a file with neither window
-/// records nor trial statistics), kExitNoInput or kExitIoErr. Not real-time.
+/// per arm `level`, `tau_Nm`, `tau_des_Nm`, `tau_j_Nm`, `effort_Nm`, except the flight
+/// recorder's ("recorder":true); "type":"fault" records: `t`, `tick`, `code`, `sensor`,
+/// `arm`, `value`, `reaction`; other records and members skipped) and writes the report
+/// to `out`: the mark table, then the trial tables that have rows and the faults table
+/// when there are faults, each after a blank line and its title lines (--json: a
+/// "faults" array, empty when none). Errors go to `err` as one line; returns kExitOk,
+/// kExitDataErr ("FILE:LINE: ..."; also a file with neither window records, trial
+/// statistics nor faults), kExitNoInput or kExitIoErr. Not real-time.
 int run_report(const ReportOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace exo

@@ -12,8 +12,10 @@
 /// read locale-independently; blank lines are skipped; lines may end with "\r\n".
 ///
 /// NDJSON (a recording of `telemetry start`): "sample" records give `t` and the
-/// `left`/`right` objects' `theta_deg` (and `theta_dot_dps` if present); "event"
-/// records with "event":"mark" give the marks; other records are skipped.
+/// `left`/`right` objects' `theta_deg` (and `theta_dot_dps` if present), except those
+/// the flight recorder added around a fault ("recorder":true, off the recording's
+/// rate); "event" records with "event":"mark" give the marks; other records (faults,
+/// the other events, ...) and members (`state`, ...) are skipped.
 #include <cstddef>
 #include <string>
 

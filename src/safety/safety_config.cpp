@@ -50,12 +50,18 @@ void register_hpulse(SafetyConfig* c, ParamTable* t, int owner) {
   t->add("safety.endstop_tolerance_mm", "mm", kFixed, &c->endstop_tolerance_mm, owner);
 }
 
-Status validate(const SafetyConfig& c) {
+/// `imu_rate_Hz`: Flexos `imu.rate_Hz` (its IMUs deliver slower than the loop); 0 on H-PULSE.
+Status validate(const SafetyConfig& c, double imu_rate_Hz) {
   const double period_s = 1.0 / c.loop_rate_Hz;
   if (!(c.stale_s > period_s))
     return Status::Error("safety.stale_s: must exceed one loop period (" + number_text(c.stale_s) +
                          " <= " + number_text(period_s) + " s)");
   if (c.device == SafetyDevice::kFlexos) {
+    // Every IMU sample would be stale before the next one arrives.
+    const double imu_period_s = 1.0 / imu_rate_Hz;
+    if (!(c.stale_s > imu_period_s))
+      return Status::Error("safety.stale_s: must exceed one period of imu.rate_Hz (" + number_text(c.stale_s) +
+                           " <= " + number_text(imu_period_s) + " s)");
     if (Status s = must_not_exceed("safety.torque_cap_Nm", c.torque_cap_Nm, "drive.peak_torque_Nm", c.peak_torque_Nm);
         !s)
       return s;
@@ -114,7 +120,9 @@ Result<SafetyConfig> safety_config_from_profile(const Profile& profile) {
   register_safety_params(&config, &table, 0);
   if (Status s = table.bind(profile, /*refuse_unknown=*/false); !s) return s;
   if (Status s = profile.read("loop.rate_Hz", "Hz", &config.loop_rate_Hz); !s) return s;
+  double imu_rate_Hz = 0;
   if (config.device == SafetyDevice::kFlexos) {
+    if (Status s = profile.read("imu.rate_Hz", "Hz", &imu_rate_Hz); !s) return s;
     if (Status s = profile.read("imu.angle_range_deg", "deg", &config.imu_angle_range_deg); !s) return s;
     if (Status s = profile.read("imu.rate_range_dps", "deg/s", &config.imu_rate_range_dps); !s) return s;
     if (Status s = profile.read("drive.peak_torque_Nm", "N·m", &config.peak_torque_Nm); !s) return s;
@@ -125,7 +133,7 @@ Result<SafetyConfig> safety_config_from_profile(const Profile& profile) {
     if (Status s = profile.read("spindle.range_mm", "mm", &config.spindle_range_mm); !s) return s;
     if (Status s = profile.read("spindle.speed_mm_per_s", "mm/s", &config.spindle_speed_mm_per_s); !s) return s;
   }
-  if (Status s = validate(config); !s) return s.prefixed(profile.source);
+  if (Status s = validate(config, imu_rate_Hz); !s) return s.prefixed(profile.source);
   return config;
 }
 

@@ -97,56 +97,94 @@ class Supervisor {
   Reaction reaction() const noexcept { return reaction_; }
 
  private:
-  // Implementation state (detector histories, SS1 envelope, pending records) is
-  // private to supervisor.cpp's helpers; fixed-size, no allocation.
+  // Detector histories, the SS1 envelope and the pending records: fixed-size, no
+  // allocation; the helpers live in supervisor.cpp.
+  /// One angle reading's history (arm IMU / H-PULSE angle sensor, or the back IMU).
   struct AngleHistory {
-    double last_deg = 0;
-    double last_change_t_s = 0;
-    bool seen = false;
-    double link_at_change_deg = 0;  ///< Flexos: the encoders' link angle at the last change
+    bool seen = false;              ///< a finite reading arrived since configure/clear
+    double last_deg = 0;            ///< the reading at its last change, deg
+    double last_change_t_s = 0;     ///< frame time of that change, s
+    double link_at_change_deg = 0;  ///< Flexos arm: the encoders' link angle at that change, deg
   };
   struct ArmHistory {
     AngleHistory angle;
-    double unwrap_turns = 0;         ///< Flexos: turns added to the motor encoder
-    double last_motor_raw_rad = 0;
+    // Flexos motor encoder unwrap (kept across clear: the unwrapped angle stays continuous)
     bool motor_seen = false;
-    uint64_t overcurrent_ticks = 0;
-    double current_torque_lp_Nm = 0;
-    double joint_torque_lp_Nm = 0;
+    double last_motor_raw_rad = 0;  ///< raw reading of the previous cycle, rad
+    double unwrap_turns = 0;        ///< turns added to the raw reading
+    // Flexos drive
+    uint64_t overcurrent_ticks = 0;  ///< consecutive cycles above overcurrent_A
     bool lp_seen = false;
-    uint64_t implausible_ticks = 0;
-    uint64_t clamp_ticks = 0;
-    double stall_ref_mm = 0;
+    double current_torque_lp_Nm = 0;  ///< low-passed KT·I, N·m
+    double joint_torque_lp_Nm = 0;    ///< low-passed kj·sin(γ/2), N·m
+    uint64_t implausible_ticks = 0;   ///< consecutive cycles the two disagree
+    uint64_t clamp_ticks = 0;         ///< cycles the final clamp limited the command since it was last quiet
+    uint64_t clamp_quiet_ticks = 0;   ///< consecutive cycles it did not
+    double ss1_start_Nm = 0;          ///< |τ| of the last output when the SS1 ramp began, N·m
+    // H-PULSE spindle
+    bool stall_armed = false;         ///< commanded to move since stall_ref_tick
+    double stall_ref_mm = 0;          ///< position at the last progress (or reversal), mm
     uint64_t stall_ref_tick = 0;
-    bool stall_armed = false;
-    double ss1_start_Nm = 0;
+    bool stall_upward = false;        ///< the target lay above the position then
+    double position_mm = 0;           ///< last finite spindle position, mm
+    bool rezero_pending = false;      ///< a re-zero passed; the reading may not show it yet
   };
 
-  void latch(FaultCode code, FaultSource source, int arm, uint64_t tick, double value) noexcept;
+  void latch(FaultCode code, FaultSource source, int arm, uint64_t tick, double t_s, double value) noexcept;
+  Reaction reaction_for(FaultSource source) const noexcept;
+  void start_ramp(uint64_t tick) noexcept;
   void restart_histories() noexcept;
+  double time_at(uint64_t tick) const noexcept;
   void check_angle(AngleHistory& history, double angle_deg, double rx_t_s, double now_s, FaultSource source,
                    int arm, uint64_t tick, double link_deg) noexcept;
+  void check_saturation(double angle_deg, double rate_dps, FaultSource source, int arm, uint64_t tick,
+                        double now_s) noexcept;
+  void unwrap_encoder(ArmHistory& history, ArmSensors* sensors) noexcept;
+  void check_drive(ArmHistory& history, const ArmSensors& sensors, int arm, uint64_t tick, double now_s) noexcept;
   void check_flexos_inputs(SensorFrame* frame, uint64_t tick) noexcept;
   void check_hpulse_inputs(const SensorFrame& frame, uint64_t tick) noexcept;
   void check_overruns(const SensorFrame& frame, uint64_t tick, uint64_t clock_overruns) noexcept;
-  ActuatorCommand flexos_output(const ActuatorCommand& command, uint64_t tick, bool device_enabled) noexcept;
+  ActuatorCommand flexos_output(const SensorFrame& frame, const ActuatorCommand& command, uint64_t tick,
+                                bool device_enabled) noexcept;
   ActuatorCommand hpulse_output(const SensorFrame& frame, const ActuatorCommand& command, uint64_t tick,
                                 bool device_enabled, bool device_homing) noexcept;
+  SafetyState computed_state(bool device_enabled, bool device_homing) const noexcept;
+
+  /// Size of the overrun ring: the largest safety.overrun_burst_count.
+  static constexpr int kOverrunRing = 64;
+  /// Latched (code, source, arm) triples, for the dedupe (also beyond kMaxLatchedFaults).
+  static constexpr int kSourceCount = static_cast<int>(FaultSource::kLoop) + 1;
+  static constexpr int kArmSlots = kArmCount + 1;  ///< arm −1, 0, 1
+  static constexpr int kLatchSlots = static_cast<int>(FaultCode::kCount) * kSourceCount * kArmSlots;
 
   SafetyConfig config_;
+  // derived from config_ in configure()
+  double torque_limit_Nm_ = 0;  ///< min(torque_cap, current_cap·KT), N·m
+  double lp_alpha_ = 1;         ///< per-cycle gain of the plausibility low-passes
+  int burst_count_ = 1;         ///< safety.overrun_burst_count as an integer (1..kOverrunRing)
+
   SafetyStatus status_;
   Reaction reaction_ = Reaction::kSto;
   bool latched_ = false;
-  bool stopping_ = false;            ///< a commanded safe stop is ramping
-  bool disable_request_ = false;
+  std::array<bool, kLatchSlots> latched_slots_{};
+  bool stopping_ = false;          ///< a commanded SS1 ramp (no fault) is running
+  bool ramp_active_ = false;       ///< an SS1 envelope is in force (fault or commanded)
   uint64_t ramp_start_tick_ = 0;
+  bool stop_hold_ = false;         ///< after a safe stop: safe output until the device is disabled, not homing
+  bool clear_hold_ = false;        ///< after clear: safe output until the device reports disabled
+  bool disable_request_ = false;
+  bool was_homing_ = false;        ///< the device was homing in the previous cycle
+  double now_s_ = 0;               ///< frame time of the latest check_inputs, s
+  uint64_t now_tick_ = 0;          ///< its tick
   std::array<ArmHistory, kArmCount> arm_{};
   AngleHistory trunk_;
-  std::array<FaultRecord, kMaxLatchedFaults> pending_{};
+  std::array<FaultRecord, kMaxLatchedFaults> pending_{};  ///< FIFO ring of unread records
+  int pending_head_ = 0;
   int pending_count_ = 0;
-  std::array<uint64_t, 64> overrun_ticks_{};  ///< ring of the latest overruns' ticks
-  int overrun_head_ = 0;
-  int overrun_count_ = 0;
+  std::array<uint64_t, kOverrunRing> overrun_ticks_{};  ///< ring of the latest overruns' ticks
+  int overrun_head_ = 0;   ///< next slot to write
+  int overrun_count_ = 0;  ///< entries in use
+  bool clock_seen_ = false;
   uint64_t last_clock_overruns_ = 0;
   ActuatorCommand last_output_{};
 };

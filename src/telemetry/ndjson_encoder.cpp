@@ -21,7 +21,9 @@ constexpr size_t kMemberBytes = kKeyBytes + kMaxNumberChars;
 constexpr size_t kLineBytes = 2560;
 // A trial's subject, condition and task names, each escaped and quoted.
 constexpr size_t kTrialNameBytes = kMaxEscapedCharsPerByte * (kMaxTrialNameBytes + 1) + 2;
-static_assert(kLineBytes >= kFixedBytes + (2 + kArmCount * 18) * kMemberBytes);  // sample
+// sample: t, seq, recorder, state and each arm's fields
+static_assert(kLineBytes >= kFixedBytes + (4 + kArmCount * 18) * kMemberBytes);
+static_assert(kLineBytes >= kFixedBytes + 4 * kMemberBytes);                    // fault
 static_assert(kLineBytes >= kFixedBytes + 12 * kMemberBytes);                   // window
 static_assert(kLineBytes >= kFixedBytes + 8 * kMemberBytes + 2 +
                                 kMaxEscapedCharsPerByte * (kMaxLabelBytes + 1) +
@@ -41,6 +43,7 @@ constexpr FieldKey kFieldKeys[] = {
     {kFieldCurrentA, "current_A"}, {kFieldGammaRad, "gamma_rad"},
     {kFieldInhibited, "inhibited"}, {kFieldEnabled, "enabled"},
     {kFieldEffortNm, "effort_Nm"}, {kFieldLoadKg, "load_kg"},
+    {kFieldState, "state"},
 };
 
 // Length of the well-formed UTF-8 sequence at s[0] (2..4 bytes), or 0 when it is
@@ -179,7 +182,7 @@ void arm_object(const ArmSample& arm, uint32_t fields, Line* line) {
   line->literal("{");
   bool first = true;
   for (const FieldKey& key : kFieldKeys) {
-    if ((fields & key.bit) == 0) continue;
+    if ((fields & key.bit & kArmSampleFields) == 0) continue;
     if (!first) line->literal(",");
     first = false;
     line->literal("\"");
@@ -244,6 +247,15 @@ void trial_members(const TrialInfo& trial, Line* line) {
   line->string(fixed_text(trial.task));
 }
 
+const char* home_state_name(double value) {
+  switch (static_cast<int>(value)) {
+    case static_cast<int>(HomeState::kStart): return "start";
+    case static_cast<int>(HomeState::kDone): return "done";
+    case static_cast<int>(HomeState::kFailed): return "failed";
+  }
+  return "failed";
+}
+
 const char* event_arm_name(int arm) {
   if (arm == index(Arm::kLeft)) return "left";
   if (arm == index(Arm::kRight)) return "right";
@@ -280,7 +292,8 @@ bool parse_sample_fields(std::string_view list, uint32_t* mask, std::string* bad
   return true;
 }
 
-void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::string* out) {
+void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::string* out,
+                   bool recorder) {
   Line line;
   line.literal("{\"type\":\"sample\",\"v\":");
   line.integer(kTelemetrySchemaVersion);
@@ -288,8 +301,13 @@ void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::str
   line.number(sample.t_s);
   line.literal(",\"seq\":");
   line.integer(seq);
+  if (recorder) line.literal(",\"recorder\":true");
   line.literal(",\"mode\":\"");
   line.text(mode_name(sample.mode));
+  if ((fields & kFieldState) != 0) {
+    line.literal("\",\"state\":\"");
+    line.text(safety_state_name(sample.state));
+  }
   line.literal("\",\"left\":");
   arm_object(sample.arm[index(Arm::kLeft)], fields, &line);
   line.literal(",\"right\":");
@@ -400,8 +418,48 @@ void encode_event(const EventRecord& event, std::string* out) {
       line.string(label);
       trial_members(event.trial, &line);
       break;
+    case EventKind::kClear:
+      line.literal(",\"event\":\"clear\",\"cleared\":");
+      line.boolean(event.value != 0);
+      break;
+    case EventKind::kHome:
+      line.literal(",\"event\":\"home\",\"state\":\"");
+      line.text(home_state_name(event.value));
+      line.literal("\"");
+      break;
+    case EventKind::kSafeStop:
+      line.literal(",\"event\":\"safe_stop\",\"ramp\":");
+      line.boolean(event.value != 0);
+      break;
+    case EventKind::kEnableRefused:
+      line.literal(",\"event\":\"enable_refused\",\"reason\":");
+      line.string(label);
+      break;
   }
   line.literal("}");
+  line.finish(out);
+}
+
+void encode_fault(const FaultRecord& fault, std::string* out) {
+  Line line;
+  line.literal("{\"type\":\"fault\",\"v\":");
+  line.integer(kTelemetrySchemaVersion);
+  line.literal(",\"tick\":");
+  line.integer(fault.tick);
+  line.literal(",\"t\":");
+  line.number(fault.t_s);
+  line.literal(",\"code\":\"");
+  line.text(fault_code_name(fault.code));
+  line.literal("\",\"sensor\":\"");
+  line.text(fault_source_name(fault.source));
+  if (fault.arm == index(Arm::kLeft)) line.literal("\",\"arm\":\"left\"");
+  else if (fault.arm == index(Arm::kRight)) line.literal("\",\"arm\":\"right\"");
+  else line.literal("\",\"arm\":null");
+  line.literal(",\"value\":");
+  line.number(fault.value);
+  line.literal(",\"reaction\":\"");
+  line.text(reaction_name(fault.reaction));
+  line.literal("\"}");
   line.finish(out);
 }
 

@@ -12,10 +12,11 @@
 
 namespace exo {
 
-/// Telemetry schema version written as `v` in sample, event and header records.
+/// Telemetry schema version written as `v` in sample, event, fault and header records.
 inline constexpr int kTelemetrySchemaVersion = 1;
 
-/// Per-arm fields of a sample record that `telemetry start --fields` can select.
+/// Fields of a sample record that `telemetry start --fields` can select: the per-arm
+/// fields (kArmSampleFields) and the top-level `state`.
 /// H-PULSE streams default to kHpulseSampleFields, Flexos streams to kFlexosSampleFields.
 enum SampleField : uint32_t {
   kFieldThetaDeg = 1u << 0,     ///< theta_deg
@@ -36,11 +37,15 @@ enum SampleField : uint32_t {
   kFieldEnabled = 1u << 15,     ///< enabled (boolean)
   kFieldEffortNm = 1u << 16,    ///< effort_Nm (simulated subject; null when unknown)
   kFieldLoadKg = 1u << 17,      ///< load_kg (simulated subject)
-  /// Fields every device fills (the simulated subject's), in both default sets.
-  kCommonSampleFields = kFieldEffortNm | kFieldLoadKg,
+  kFieldState = 1u << 18,       ///< state: the supervisor's SafetyState (top level, not per arm)
+  /// The fields of the `left` and `right` objects.
+  kArmSampleFields = (1u << 18) - 1,
+  /// Fields every device fills (the safety state, the simulated subject's), in both
+  /// default sets.
+  kCommonSampleFields = kFieldEffortNm | kFieldLoadKg | kFieldState,
   kHpulseSampleFields = ((1u << 6) - 1) | kCommonSampleFields,
   kFlexosSampleFields = (((1u << 16) - 1) & ~((1u << 6) - 1)) | kCommonSampleFields,
-  kEverySampleField = (1u << 18) - 1,
+  kEverySampleField = (1u << 19) - 1,
 };
 
 /// Field name for a single SampleField bit ("theta_deg", ...), or "" if unknown.
@@ -49,8 +54,11 @@ std::string_view sample_field_name(uint32_t bit);
 /// *bad to the first unknown name.
 bool parse_sample_fields(std::string_view list, uint32_t* mask, std::string* bad);
 
-/// {"type":"sample","v":1,"t":..,"seq":..,"mode":"..","left":{..},"right":{..}}
-void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::string* out);
+/// {"type":"sample","v":1,"t":..,"seq":..,"mode":"..","state":"..","left":{..},"right":{..}}
+/// (`state` when `fields` has kFieldState); `recorder` adds "recorder":true after `seq`:
+/// a sample the flight recorder wrote off the stream's decimation grid.
+void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::string* out,
+                   bool recorder = false);
 /// {"type":"window","arm":"left","k":..,"t":..,"gamma_deg":..,"sigma_deg":..,
 ///  "delta_deg":..,"v":..,"x_stat":..,"w_stat":..,"x_dyn":..,"w_dyn":..,"A":..,"level":..}
 /// (`v` here is the normalised velocity feature, as the algorithm names it.)
@@ -59,8 +67,14 @@ void encode_window(const WindowRecord& window, std::string* out);
 /// trial events: "event":"trial_start"|"trial_end","trial":index,"trials":count,
 /// "subject":..,"condition":..,"task":..,"load_kg":..,"seconds":..; protocol events:
 /// "event":"protocol","state":"start"|"end"|"abort"|"interrupt","label":..,"trial":..,
-/// "trials":..,"subject":..,"condition":..,"task":...
+/// "trials":..,"subject":..,"condition":..,"task":...; safety events:
+/// "event":"clear","cleared":true|false; "event":"home","state":"start"|"done"|"failed";
+/// "event":"safe_stop","ramp":true|false; "event":"enable_refused","reason":...
 void encode_event(const EventRecord& event, std::string* out);
+/// {"type":"fault","v":1,"tick":..,"t":..,"code":"sensor_nan","sensor":"angle",
+///  "arm":"left"|"right"|null,"value":..|null,"reaction":"sto"|"ss1"|"hold"}: a fault
+/// latched (value null when not finite).
+void encode_fault(const FaultRecord& fault, std::string* out);
 
 /// Why a stream wrote its `end` record.
 enum class EndReason : uint8_t {

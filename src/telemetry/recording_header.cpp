@@ -80,6 +80,16 @@ std::string encode_header(const RecordingHeader& header) {
   append_json_number(header.loop_rate_Hz, &out);
   key("rate_Hz", &out);
   append_json_number(header.rate_Hz, &out);
+  key("flight_recorder", &out);
+  if (header.recorder_before_s == 0 && header.recorder_after_s == 0) {
+    out.append("null");
+  } else {
+    out.append("{\"before_s\":");
+    append_json_number(header.recorder_before_s, &out);
+    out.append(",\"after_s\":");
+    append_json_number(header.recorder_after_s, &out);
+    out.push_back('}');
+  }
   key("fields", &out);
   out.push_back('[');
   bool first = true;

@@ -19,6 +19,10 @@ struct RecordingHeader {
   double loop_rate_Hz = 0;           ///< control loop rate, Hz
   double rate_Hz = 0;                ///< this stream's sample rate, Hz
   uint32_t fields = 0;               ///< SampleField mask of this stream's samples
+  /// Flight recorder window (TelemetryWriter::set_flight_recorder()) before and after
+  /// a fault, s; both 0: off (written as null).
+  double recorder_before_s = 0;
+  double recorder_after_s = 0;
   const Profile* profile = nullptr;  ///< the full profile in use (null: not recorded)
   std::string profile_sha256;        ///< SHA-256 of the profile file, hex
   /// Calibration values in effect (name, value), in the order given.
@@ -31,7 +35,8 @@ struct RecordingHeader {
 };
 
 /// {"type":"header","v":1,"t":..,"program":"exoctl","version":..,"device":..,
-///  "loop_rate_Hz":..,"rate_Hz":..,"fields":[..],"seed":..,"subject":..,
+///  "loop_rate_Hz":..,"rate_Hz":..,"flight_recorder":{"before_s":..,"after_s":..}|null,
+///  "fields":[..],"seed":..,"subject":..,
 ///  "start_wall_time":..,"profile_path":..,"profile_sha256":..,
 ///  "profile":{"params":{KEY:VALUE,..},"tables":{KEY:{"x":[..],"y":[..]},..}},
 ///  "calibration":{NAME:VALUE,..},"protocol_path":..,"protocol_sha256":..}

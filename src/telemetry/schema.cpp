@@ -29,6 +29,11 @@ struct RecordDoc {
 
 constexpr const char* kNullNumber = "; null when not finite";
 
+constexpr FieldDoc kFlightRecorderFields[] = {
+    {"before_s", "number", "s", false, "full-rate window before the fault's tick"},
+    {"after_s", "number", "s", false, "full-rate window after the fault's tick"},
+};
+
 constexpr FieldDoc kHeaderFields[] = {
     {"type", "string", nullptr, false, "record type", "header"},
     {"v", "integer", nullptr, false, "telemetry schema version"},
@@ -38,10 +43,16 @@ constexpr FieldDoc kHeaderFields[] = {
     {"device", "string", nullptr, true, "device the loop runs", "hpulse|flexos"},
     {"loop_rate_Hz", "number", "Hz", false, "control loop rate"},
     {"rate_Hz", "number", "Hz", false, "sample rate of this stream (a divisor of loop_rate_Hz)"},
+    {"flight_recorder", "object", nullptr, true,
+     "the flight recorder's window: around each fault the stream has every sample at "
+     "loop_rate_Hz from before_s before it to after_s after it; null when it is off (or the "
+     "stream is at loop_rate_Hz: every sample is there anyway)",
+     nullptr, nullptr, kFlightRecorderFields},
     {"fields", "array of string", nullptr, false,
-     "per-arm sample fields this stream carries, in their order in a sample",
+     "sample fields this stream carries: state at the top level, the others in each arm "
+     "object, in their order in a sample",
      "theta_deg|theta_dot_dps|level_cmd|level|spring_mm|tau_Nm|q_deg|omega_dps|phi_deg|tau_des_Nm|"
-     "tau_j_Nm|tau_m_Nm|current_A|gamma_rad|inhibited|enabled|effort_Nm|load_kg"},
+     "tau_j_Nm|tau_m_Nm|current_A|gamma_rad|inhibited|enabled|effort_Nm|load_kg|state"},
     {"seed", "integer", nullptr, false, "seed of the simulator and of randomised protocols"},
     {"subject", "string", nullptr, true, "pseudonymous subject id"},
     {"start_wall_time", "string", nullptr, true, "wall-clock start time, ISO 8601 UTC"},
@@ -88,8 +99,18 @@ constexpr FieldDoc kSampleFields[] = {
     {"v", "integer", nullptr, false, "telemetry schema version"},
     {"t", "number", "s", false, "session time of the control tick (tick / loop_rate_Hz)"},
     {"seq", "integer", nullptr, false,
-     "tick / (loop_rate_Hz / rate_Hz): consecutive in a stream, a gap means lost samples"},
+     "tick / (loop_rate_Hz / rate_Hz), rounded down: consecutive over the samples without "
+     "recorder, a gap means lost samples"},
+    {"recorder", "boolean", nullptr, false,
+     "true: a sample the flight recorder added around a fault between two samples of the "
+     "stream's rate (readers that need an even rate skip it); absent otherwise", nullptr,
+     "a recording at a rate below loop_rate_Hz, within the flight recorder's window of a fault"},
     {"mode", "string", nullptr, false, "operating mode", "off|fixed|adaptive|transparent"},
+    {"state", "string", nullptr, false,
+     "the safety supervisor's state after the tick: disabled (no assistance), enabled "
+     "(assisting), stopping (a commanded safe stop on its way), fault (latched until clear), "
+     "homing (H-PULSE home runs)",
+     "disabled|enabled|stopping|fault|homing", "the stream's fields include state"},
     {"left", "object", nullptr, false,
      "left arm: the stream's selected fields, in this order", nullptr, nullptr, kArmFields},
     {"right", "object", nullptr, false,
@@ -122,7 +143,8 @@ constexpr FieldDoc kEventFields[] = {
     {"v", "integer", nullptr, false, "telemetry schema version"},
     {"t", "number", "s", false, "session time of the tick the event happened at"},
     {"event", "string", nullptr, false, "what happened",
-     "mark|mode|level|param|enable|ff|calibration|trial_start|trial_end|protocol|worn"},
+     "mark|mode|level|param|enable|ff|calibration|trial_start|trial_end|protocol|worn|clear|home|"
+     "safe_stop|enable_refused"},
     {"label", "string", nullptr, false,
      "mark: the operator's mark label; protocol: the protocol's name (start, end) or "
      "FILE:LINE: message of the step it stopped at (abort, interrupt)",
@@ -147,8 +169,19 @@ constexpr FieldDoc kEventFields[] = {
     {"state", "string", nullptr, false,
      "protocol: the run started, ended normally, was aborted by an error or interrupted by the "
      "operator (start|end|abort|interrupt); worn (simulator): the subject wears the exoskeleton (on) "
-     "or works without it (off: its torque does not reach the arm)",
-     "start|end|abort|interrupt|on|off", "event == protocol or event == worn"},
+     "or works without it (off: its torque does not reach the arm); home (H-PULSE): the homing "
+     "run started, found the home switch (done) or failed (start|done|failed)",
+     "start|end|abort|interrupt|on|off|done|failed",
+     "event == protocol, event == worn or event == home"},
+    {"cleared", "boolean", nullptr, false,
+     "clear: the latched faults were cleared (state disabled), or false: refused, nothing "
+     "was latched", nullptr, "event == clear"},
+    {"ramp", "boolean", nullptr, false,
+     "safe_stop (SIGINT, SIGTERM): true with the SS1 ramp (Flexos) or HOLD (H-PULSE), false at "
+     "once (STO)", nullptr, "event == safe_stop"},
+    {"reason", "string", nullptr, false,
+     "enable_refused: why the supervisor refused enable (\"fault latched\", \"homing required\")",
+     nullptr, "event == enable_refused"},
     {"trial", "integer", nullptr, false,
      "1-based trial number within the protocol run (0: not in a run, or no trial in progress)", nullptr,
      "event == trial_start, trial_end or protocol"},
@@ -163,6 +196,29 @@ constexpr FieldDoc kEventFields[] = {
     {"load_kg", "number", "kg", true, "load the subject handles in the trial", nullptr,
      "event == trial_start or trial_end"},
     {"seconds", "number", "s", true, "planned trial duration", nullptr, "event == trial_start or trial_end"},
+};
+
+constexpr FieldDoc kFaultFields[] = {
+    {"type", "string", nullptr, false, "record type", "fault"},
+    {"v", "integer", nullptr, false, "telemetry schema version"},
+    {"tick", "integer", nullptr, false, "control tick the fault latched at"},
+    {"t", "number", "s", false, "session time of that tick"},
+    {"code", "string", nullptr, false, "what was detected (see the supervisor's detectors)",
+     "estop|sensor_nan|sensor_frozen|sensor_jump|sensor_stale|imu_saturation|sea_plausibility|"
+     "overcurrent|cmd_nan|clamp_active|drive_timeout|spindle_stall|spindle_endstop|"
+     "spindle_sensor_lost|overrun_burst|watchdog"},
+    {"sensor", "string", nullptr, false,
+     "sensor or channel concerned: angle (H-PULSE angle sensor, Flexos arm IMU), trunk (back "
+     "IMU), encoder, drive, spindle, loop (timing), none (a command or the operator)",
+     "none|angle|trunk|encoder|drive|spindle|loop"},
+    {"arm", "string", nullptr, true, "arm concerned; null for the trunk, the loop or the operator",
+     "left|right"},
+    {"value", "number", "unit of the code", true,
+     "the offending value (the angle, rate, current, ... that tripped the detector)"},
+    {"reaction", "string", nullptr, false,
+     "what the runtime did: sto (zero current at once, drive disabled), ss1 (ramp to 0 N·m, "
+     "then STO), hold (H-PULSE spindle quick stop, pre-tension kept)",
+     "sto|ss1|hold"},
 };
 
 constexpr FieldDoc kDropsFields[] = {
@@ -187,14 +243,20 @@ constexpr FieldDoc kEndFields[] = {
 
 constexpr RecordDoc kRecords[] = {
     {"header", "provenance, the first record of a recording", kHeaderFields},
-    {"sample", "device state at one control tick, decimated to the stream's rate",
+    {"sample",
+     "device state at one control tick, decimated to the stream's rate (a recording also has "
+     "every tick within the flight recorder's window of a fault)",
      kSampleFields},
     {"window", "the adaptive algorithm's result for one closed window of one arm",
      kWindowFields},
     {"event",
      "a mark, mode change, level command, parameter change, Flexos enable, feed-forward or "
-     "calibration, trial start or end, or a protocol run's start, end, abort or interrupt",
+     "calibration, trial start or end, a protocol run's start, end, abort or interrupt, a "
+     "clear, a homing run, a commanded safe stop or a refused enable",
      kEventFields},
+    {"fault",
+     "a fault the safety supervisor latched (every stream carries them, whatever it selects)",
+     kFaultFields},
     {"drops", "records lost because the writer fell behind (at most one per drain pass)",
      kDropsFields},
     {"end", "the last record of a stream", kEndFields},

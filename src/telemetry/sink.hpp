@@ -27,6 +27,10 @@ class Sink {
   virtual Status flush() = 0;
   /// A short name for `telemetry list` ("stdout", "file PATH", ...).
   virtual std::string describe() const = 0;
+  /// True when someone follows the destination as it is written (a terminal or a pipe
+  /// on stdout): the telemetry writer then never holds the stream's lines back (the
+  /// flight recorder delays recordings only). False by default: a recording.
+  virtual bool live() const { return false; }
 
   bool failed() const { return failed_; }
   /// The one-line error that failed the sink ("" while it works).
@@ -44,7 +48,7 @@ class Sink {
 };
 
 /// A sink on a file descriptor it does not own, buffered until flush() (or until the
-/// buffer exceeds kFlushBytes). Made for stdout; write(2) is retried on EINTR and
+/// buffer exceeds kFlushBytes). Made for stdout, so it is live(); write(2) is retried on EINTR and
 /// partial writes. EPIPE fails the sink with "NAME: broken pipe", any other error with
 /// "NAME: write failed: REASON".
 class FdSink : public Sink {
@@ -57,6 +61,7 @@ class FdSink : public Sink {
   Status write(std::string_view bytes) override;
   Status flush() override;
   std::string describe() const override { return name_; }
+  bool live() const override { return true; }
 
  private:
   int fd_;

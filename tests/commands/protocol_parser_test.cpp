@@ -248,9 +248,10 @@ TEST(ProtocolParser, HpulseSessionOneHasEachTaskTwentyTimesInDyadsAfterAStandSti
       SCOPED_TRACE(id);
       for (const auto& [task, count] : tasks) EXPECT_EQ(count, 2) << task;
     }
-    ASSERT_GE(protocol.steps.size(), 2u);
-    EXPECT_EQ(protocol.steps[0].text, "mode fixed") << "the exoskeleton stays at the minimum level";
-    EXPECT_EQ(protocol.steps[1].text, "level 0");
+    ASSERT_GE(protocol.steps.size(), 3u);
+    EXPECT_EQ(protocol.steps[0].text, "enable");
+    EXPECT_EQ(protocol.steps[1].text, "mode fixed") << "the exoskeleton stays at the minimum level";
+    EXPECT_EQ(protocol.steps[2].text, "level 0");
   }
   EXPECT_NE(trials_of(shipped("hpulse-session1.protocol", 1)), trials_of(shipped("hpulse-session1.protocol", 2)));
 }
@@ -321,7 +322,7 @@ TEST(ProtocolPlan, ChecksEveryExpandedCommandAgainstTheRegistryBeforeAnythingRun
       {"mark a\nlevel 1 left extra\n", "p.protocol:2: level: expected 1 to 2 arguments, got 3"},
       {"mark\n", "p.protocol:1: mark: expected 1 argument, got 0"},
       {"device flexos\nmark a\n", "p.protocol:1: device: the protocol is for flexos, the session runs hpulse"},
-      {"enable\n", "p.protocol:1: unknown command 'enable'"},
+      {"calibrate imu\n", "p.protocol:1: unknown command 'calibrate'"},
       {"run other.protocol\n", "p.protocol:1: run: a protocol cannot run another file"},
       {"trial A --seconds -3\n", "p.protocol:1: trial: --seconds: -3 is outside"},
       {"trial A --load-kg 3 --seconds\n", "p.protocol:1: trial: --seconds needs a value"},

@@ -155,17 +155,22 @@ TEST_F(ProtocolRun, AFailingStepStopsAtASafeStateAndRecordsWhereItStopped) {
   EXPECT_EQ(outcome.failed_steps, 1);
   const std::vector<json> recorded = events();
   const std::vector<std::string> lines = summary(recorded);
-  ASSERT_EQ(lines.size(), 5u);
+  ASSERT_EQ(lines.size(), 7u);
   EXPECT_EQ(std::vector<std::string>(lines.begin(), lines.begin() + 3),
             (std::vector<std::string>{"protocol start demo seed 1", "mode fixed", "mark before"}));
-  ASSERT_EQ(recorded.size(), 5u);
-  EXPECT_EQ(recorded[3]["mode"], "off") << "the safe state comes first";
-  EXPECT_EQ(recorded[4]["state"], "abort");
-  const std::string label = recorded[4]["label"];
+  // The safe state comes first: a safe stop, mode off, the device disabled.
+  EXPECT_EQ(std::vector<std::string>(lines.begin() + 3, lines.end() - 1),
+            (std::vector<std::string>{"safe_stop", "mode off", "enable"}));
+  EXPECT_EQ(recorded.back()["state"], "abort");
+  const std::string label = recorded.back()["label"];
   const std::string expected = path + ":5: mark: the label is empty";
   EXPECT_EQ(label, expected.substr(0, kMaxLabelBytes));
-  EXPECT_EQ(rig.device.arrivals.all().back().kind, CommandKind::kSetMode);
-  EXPECT_EQ(rig.device.arrivals.all().back().mode, Mode::kOff);
+  const std::vector<Arrival> arrivals = rig.device.arrivals.all();
+  ASSERT_GE(arrivals.size(), 2u);
+  EXPECT_EQ(arrivals[arrivals.size() - 2].kind, CommandKind::kSetMode);
+  EXPECT_EQ(arrivals[arrivals.size() - 2].mode, Mode::kOff);
+  EXPECT_EQ(arrivals.back().kind, CommandKind::kEnable);
+  EXPECT_FALSE(rig.device.enabled());
   EXPECT_EQ(context.mode, Mode::kOff);
 }
 
@@ -192,10 +197,12 @@ TEST_F(ProtocolRun, AnInterruptStopsTheWaitAtASafeStateAndRecordsIt) {
   EXPECT_EQ(outcome.status.message(), path + ":3: wait: interrupted (SIGINT)");
   EXPECT_LT(loop.completed(), 100'000u) << "the rest of the wait was dropped";
   const std::vector<json> recorded = events();
-  ASSERT_EQ(recorded.size(), 4u);
-  EXPECT_EQ(recorded[2]["mode"], "off");
-  EXPECT_EQ(recorded[3]["state"], "interrupt");
-  EXPECT_LT(recorded[3]["t"].get<double>(), 100.0);
+  const std::vector<std::string> lines = summary(recorded);
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(std::vector<std::string>(lines.begin() + 2, lines.end() - 1),
+            (std::vector<std::string>{"safe_stop", "mode off", "enable"}));
+  EXPECT_EQ(recorded.back()["state"], "interrupt");
+  EXPECT_LT(recorded.back()["t"].get<double>(), 100.0);
 }
 
 TEST_F(ProtocolRun, TheRecordingHeaderNamesTheProtocolFileAndItsSha256) {

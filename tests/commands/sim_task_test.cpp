@@ -208,7 +208,7 @@ TEST(SimWorn, RefusesAnythingButOnOrOffAndQueuesNothing) {
   } cases[] = {
       {{"sim", "worn", "maybe"}, "sim worn: expected on or off, got 'maybe'"},
       {{"sim", "worn", "OFF"}, "sim worn: expected on or off, got 'OFF'"},
-      {{"sim", "worn"}, "sim: expected 2 to 6 arguments, got 1"},  // refused before the verb
+      {{"sim", "worn"}, "sim: expected 2 to 10 arguments, got 1"},  // refused before the verb
       {{"sim", "worn", "off", "left"}, "sim worn: expected on or off"},
   };
   for (const auto& c : cases) {

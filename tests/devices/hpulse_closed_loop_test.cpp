@@ -27,7 +27,8 @@ struct Loop {
 
   /// Queued commands reach the device or the simulator at the start of a tick.
   void apply(const LoopCommand& command) {
-    if (command.kind == CommandKind::kSetMode || command.kind == CommandKind::kSetLevel)
+    if (command.kind == CommandKind::kSetMode || command.kind == CommandKind::kSetLevel ||
+        command.kind == CommandKind::kEnable || command.kind == CommandKind::kHome)
       device.apply(command);
     else
       hal.apply(command);
@@ -62,6 +63,10 @@ std::unique_ptr<Loop> started(const Profile& profile, uint64_t seed = 2022) {
   EXPECT_TRUE(status.ok()) << status.message();
   loop->dt_s = 1.0 / profile.value("loop.rate_Hz");
   loop->samples.reserve(70000);
+  LoopCommand enable;
+  enable.kind = CommandKind::kEnable;
+  enable.flag = true;
+  loop->apply(enable);
   return loop;
 }
 

@@ -37,6 +37,10 @@ std::unique_ptr<Rig> configured(const Profile& profile = shipped_hpulse_profile(
   auto rig = std::make_unique<Rig>();
   const Status status = rig->device.configure(profile, &rig->params);
   EXPECT_TRUE(status.ok()) << status.message();
+  LoopCommand enable;
+  enable.kind = CommandKind::kEnable;
+  enable.flag = true;
+  rig->device.apply(enable);  // the tests below assist; the disabled device has its own tests
   return rig;
 }
 
@@ -262,7 +266,7 @@ TEST(HpulseDevice, RegistersItsKeysWithTheDeviceOwner) {
       {"algo.delta_max_deg", true},     {"algo.v_max", true},
       {"algo.index_max", true},         {"algo.level_min", false},
       {"algo.level_max", false},        {"spindle.range_mm", false},
-      {"spindle.mm_per_level", false},  {"spring.peak_torque_min_Nm", true},
+      {"spindle.mm_per_level", false},  {"spindle.home_settle_s", false}, {"spring.peak_torque_min_Nm", true},
       {"spring.peak_torque_max_Nm", true}, {"spring.box_weight_torque_Nm", true},
   };
   std::map<std::string, bool> live;
@@ -353,6 +357,112 @@ TEST(HpulseDevice, FailedReconfigureLeavesTheDeviceAsItWas) {
 TEST(HpulseDevice, CheckProfileAcceptsTheShippedProfile) {
   const Status status = HpulseDevice::check_profile(shipped_hpulse_profile());
   EXPECT_TRUE(status.ok()) << status.message();
+}
+
+}  // namespace
+}  // namespace exo
+
+namespace exo {
+namespace {
+
+LoopCommand enable_command(bool on) {
+  LoopCommand c;
+  c.kind = CommandKind::kEnable;
+  c.flag = on;
+  return c;
+}
+
+LoopCommand home_command() {
+  LoopCommand c;
+  c.kind = CommandKind::kHome;
+  return c;
+}
+
+SensorFrame at_home_switch(double spindle_mm) {
+  SensorFrame f = frame(90.0, 90.0, spindle_mm);
+  for (ArmSensors& arm : f.arm) arm.home_switch = true;
+  return f;
+}
+
+TEST(HpulseDevice, ADisabledDeviceKeepsItsSpindlesIdleInFixedMode) {
+  auto rig = configured();
+  rig->device.apply(enable_command(false));
+  rig->device.apply(set_mode(Mode::kFixed));
+  rig->device.apply(set_level(4));
+  const ActuatorCommand command = rig->run(10, frame(90.0, 90.0, 1.0));
+  for (const ArmActuation& arm : command.arm) EXPECT_FALSE(arm.spindle_enabled);
+  EXPECT_FALSE(rig->device.enabled());
+  rig->device.apply(enable_command(true));
+  const ActuatorCommand enabled = rig->run(1, frame(90.0, 90.0, 1.0));
+  for (const ArmActuation& arm : enabled.arm) {
+    EXPECT_TRUE(arm.spindle_enabled);
+    EXPECT_DOUBLE_EQ(arm.spindle_target_mm, 8.0);
+  }
+}
+
+TEST(HpulseDevice, HomeDrivesBothSpindlesOntoTheirHomeSwitchAndZeroesTheEncoderThere) {
+  auto rig = configured();
+  rig->device.apply(enable_command(false));
+  rig->device.apply(home_command());
+  EXPECT_TRUE(rig->device.homing());
+  const ActuatorCommand seeking = rig->run(5, frame(90.0, 90.0, 3.0));
+  for (const ArmActuation& arm : seeking.arm) {
+    EXPECT_TRUE(arm.spindle_enabled);
+    EXPECT_LT(arm.spindle_target_mm, 3.0 - 12.0 + 1e-9);  // past the home end
+  }
+  // The encoder reads 1.5 mm where the spindle comes to rest on the switch: once it
+  // has been still for spindle.home_settle_s (50 ticks), the drive is told to make it 0.
+  const ActuatorCommand settling = rig->run(50, at_home_switch(1.5));
+  for (const ArmActuation& arm : settling.arm) EXPECT_FALSE(arm.spindle_set_zero);
+  EXPECT_TRUE(rig->device.homing());
+  const ActuatorCommand zeroing = rig->run(1, at_home_switch(1.5));
+  for (const ArmActuation& arm : zeroing.arm) {
+    EXPECT_TRUE(arm.spindle_set_zero);
+    EXPECT_FALSE(arm.spindle_enabled);
+  }
+  EXPECT_FALSE(rig->device.homing());
+  for (Arm arm : kArms) EXPECT_FALSE(rig->device.homing_required(arm));
+  rig->device.apply(enable_command(true));
+  rig->device.apply(set_mode(Mode::kFixed));
+  rig->device.apply(set_level(2));
+  const ActuatorCommand fixed = rig->run(1, frame(90.0, 90.0, 0.0));
+  for (const ArmActuation& arm : fixed.arm) {
+    EXPECT_DOUBLE_EQ(arm.spindle_target_mm, 4.0);
+    EXPECT_FALSE(arm.spindle_set_zero);
+  }
+}
+
+TEST(HpulseDevice, ALostSpindleSensorMakesTheLevelUnknownAndHoldsTheSpindleUntilHomed) {
+  auto rig = configured();
+  rig->device.apply(set_mode(Mode::kFixed));
+  rig->device.apply(set_level(3));
+  SensorFrame lost = frame(90.0, 90.0, 2.0);
+  lost.arm[0].spindle_sensor_ok = false;
+  const ActuatorCommand command = rig->run(1, lost);
+  EXPECT_FALSE(command.arm[0].spindle_enabled);
+  EXPECT_TRUE(command.arm[1].spindle_enabled);
+  EXPECT_TRUE(rig->device.homing_required(Arm::kLeft));
+  EXPECT_FALSE(rig->device.homing_required(Arm::kRight));
+  // The sensor is back, but the position stays unknown until `home`.
+  const ActuatorCommand back = rig->run(10, frame(90.0, 90.0, 2.0));
+  EXPECT_FALSE(back.arm[0].spindle_enabled);
+  EXPECT_EQ(rig->sample().arm[0].level, -1);
+  EXPECT_GE(rig->sample().arm[1].level, 0);
+}
+
+TEST(HpulseDevice, PositionLostFromTheSupervisorRequiresHomingAndHomeIsRefusedWhileEnabled) {
+  auto rig = configured();
+  rig->device.position_lost(Arm::kRight);
+  EXPECT_TRUE(rig->device.homing_required(Arm::kRight));
+  rig->device.apply(home_command());  // enabled: ignored
+  EXPECT_FALSE(rig->device.homing());
+  rig->device.apply(enable_command(false));
+  rig->device.apply(home_command());
+  EXPECT_TRUE(rig->device.homing());
+  rig->device.apply(enable_command(true));  // no enabling while homing
+  EXPECT_FALSE(rig->device.enabled());
+  rig->run(51, at_home_switch(0.0));
+  EXPECT_FALSE(rig->device.homing_required(Arm::kRight));
 }
 
 }  // namespace

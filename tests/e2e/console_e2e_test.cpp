@@ -9,6 +9,7 @@ namespace {
 const char* kSession =
     "telemetry start --rate 50\n"
     "sim sine 90 40 3\n"
+    "enable\n"
     "mode adaptive\n"
     "wait 6.5\n"
     "mark hold\n"
@@ -80,6 +81,7 @@ TEST(Console, FastModeEqualsRealTimeForTheSameSeed) {
   const std::string session =
       "telemetry start --rate 100\n"
       "sim sine 80 30 1.5\n"
+      "enable\n"
       "mode fixed\n"
       "level 2 left\n"
       "wait 1.2\n"
@@ -138,23 +140,23 @@ TEST(Console, BadCommandsFailWithAMessageAndLeaveStatusUnchanged) {
   ScratchDir dir;
   for (const BadCommand& bad : cases) {
     SCOPED_TRACE(bad.command);
-    expect_refused_and_unchanged(dir, {"--fast"}, "mode fixed\nlevel 2\nwait 0.5\n", bad.command, bad.message);
+    expect_refused_and_unchanged(dir, {"--fast"}, "enable\nmode fixed\nlevel 2\nwait 0.5\n", bad.command, bad.message);
   }
 }
 
 TEST(Console, AScriptStopsAtItsFirstFailingCommandWithFileAndLine) {
   ScratchDir dir;
-  write_file(dir / "bad.exo", "mode fixed\nlevel 9\nmark never\n");
+  write_file(dir / "bad.exo", "enable\nmode fixed\nlevel 9\nmark never\n");
   const RunResult only_script = run_exoctl(dir, {"--fast", "--script", "bad.exo"});
   EXPECT_NE(only_script.exit_code, 0);
-  EXPECT_NE(only_script.err.find("bad.exo:2: level: 9 is outside 0..6"), std::string::npos) << only_script.err;
+  EXPECT_NE(only_script.err.find("bad.exo:3: level: 9 is outside 0..6"), std::string::npos) << only_script.err;
   EXPECT_EQ(only_script.out.find("never"), std::string::npos);
 }
 
 TEST(Console, FixedLevelMovesTheSpindleAtAboutFiveSecondsPerLevel) {
   ScratchDir dir;
   const RunResult run =
-      run_exoctl(dir, {"--fast"}, "mode fixed\nlevel 3 right\nwait 14\nstatus --json\nwait 2\nstatus --json\n");
+      run_exoctl(dir, {"--fast"}, "enable\nmode fixed\nlevel 3 right\nwait 14\nstatus --json\nwait 2\nstatus --json\n");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto records = parse_ndjson(run.out);
   ASSERT_EQ(records.size(), 2u);
@@ -168,7 +170,7 @@ TEST(Console, FixedLevelMovesTheSpindleAtAboutFiveSecondsPerLevel) {
 
 TEST(Console, AdaptiveModeRaisesTheLevelForAStaticOverheadHold) {
   ScratchDir dir;
-  const RunResult run = run_exoctl(dir, {"--fast"}, "sim hold 90\nmode adaptive\nwait 45\nstatus --json\n");
+  const RunResult run = run_exoctl(dir, {"--fast"}, "sim hold 90\nenable\nmode adaptive\nwait 45\nstatus --json\n");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto records = parse_ndjson(run.out);
   ASSERT_EQ(records.size(), 1u);

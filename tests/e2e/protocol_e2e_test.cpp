@@ -233,10 +233,10 @@ TEST(ProtocolE2e, AShortenedFlexosProtocolRunsRomFirstThenBothConditionsWithThei
 TEST(ProtocolE2e, ABadLineMidRunStopsAtASafeStateAndRecordsWhereItStopped) {
   ScratchDir dir;
   write_file(dir / "p.protocol",
-             "protocol demo\nsim hold 90\nmode fixed\nlevel 3\nwait 2\nmark before\nlevel 9\nmark never\n");
+             "protocol demo\nsim hold 90\nenable\nmode fixed\nlevel 3\nwait 2\nmark before\nlevel 9\nmark never\n");
   const RunResult run = run_exoctl(dir, {"--fast", "--script", "p.protocol", "--record", "rec.ndjson"});
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("p.protocol:7: level: 9 is outside 0..6"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("p.protocol:8: level: 9 is outside 0..6"), std::string::npos) << run.err;
   const std::vector<json> records = parse_ndjson(read_file(dir / "rec.ndjson"));
   ASSERT_FALSE(records.empty());
   EXPECT_EQ(records.back()["type"], "end");
@@ -249,7 +249,7 @@ TEST(ProtocolE2e, ABadLineMidRunStopsAtASafeStateAndRecordsWhereItStopped) {
   const std::vector<json> protocol = events_of(records, "protocol");
   ASSERT_EQ(protocol.size(), 2u);
   EXPECT_EQ(protocol[1]["state"], "abort");
-  EXPECT_EQ(protocol[1]["label"], "p.protocol:7: level: 9 is outside 0..6");
+  EXPECT_EQ(protocol[1]["label"], "p.protocol:8: level: 9 is outside 0..6");
   EXPECT_GE(protocol[1]["t"].get<double>(), modes.back()["t"].get<double>());
 }
 
@@ -299,7 +299,7 @@ TEST(ProtocolE2e, SigintOrSigtermDuringAProtocolStopsItAtASafeStateAndExits130Or
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     ScratchDir dir;
-    write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nmode fixed\nmark a\nwait 60\nmark never\n");
+    write_file(dir / "p.protocol", "protocol demo\nsim hold 90\nenable\nmode fixed\nmark a\nwait 60\nmark never\n");
     const pid_t pid = spawn_exoctl(dir, {"--no-rt", "--script", "p.protocol", "--record", "rec.ndjson"});
     ASSERT_GT(pid, 0);
     // Interrupt once the run has started (its first mark is in the recording); a guard
@@ -316,7 +316,7 @@ TEST(ProtocolE2e, SigintOrSigtermDuringAProtocolStopsItAtASafeStateAndExits130Or
     const std::vector<json> protocol = events_of(records, "protocol");
     ASSERT_EQ(protocol.size(), 2u);
     EXPECT_EQ(protocol[1]["state"], "interrupt");
-    EXPECT_EQ(protocol[1]["label"], std::string("p.protocol:5: wait: interrupted (") + c.name + ")");
+    EXPECT_EQ(protocol[1]["label"], std::string("p.protocol:6: wait: interrupted (") + c.name + ")");
     EXPECT_EQ(events_of(records, "mode").back()["mode"], "off");
     EXPECT_TRUE(events_of(records, "mark").size() == 1u);
   }

@@ -100,7 +100,7 @@ TEST(ReportE2e, RealRunWithTrialsGivesEffortChangeAgainstNoExo) {
   ScratchDir dir;
   const std::string commands =
       "subject S01; condition NO-EXO; telemetry start --to file:rec.ndjson; "
-      "trial F --seconds 12; condition EXO-Fixed; mode fixed; level 4; trial F --seconds 12; "
+      "trial F --seconds 12; condition EXO-Fixed; enable; mode fixed; level 4; trial F --seconds 12; "
       "wait 1; telemetry stop";
   const RunResult session = run_exoctl(
       dir, {"--fast", "--profile", std::string(EXO_SOURCE_DIR) + "/profiles/hpulse.json", "-c", commands});

@@ -53,7 +53,7 @@ TEST(SinksE2e, AFullDiskClosesTheFileStreamReportsItAndTheOtherStreamGoesOn) {
   // Real time, so that the writer has written (and failed) before 'telemetry list'.
   const RunResult run = run_exoctl(
       dir, {"--no-rt", "-c",
-            "telemetry start --to file:/dev/full; telemetry start --to file:rec.ndjson; sim hold 90; mode fixed; "
+            "telemetry start --to file:/dev/full; telemetry start --to file:rec.ndjson; sim hold 90; enable; mode fixed; "
             "wait 0.5; telemetry list; status"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string reason = "/dev/full: write failed: No space left on device";
@@ -78,7 +78,7 @@ TEST(SinksE2e, AFullDiskClosesTheFileStreamReportsItAndTheOtherStreamGoesOn) {
 TEST(SinksE2e, ARecordingKilledWithSigkillParsesUpToItsLastLine) {
   ScratchDir dir;
   const pid_t pid = spawn_exoctl(
-      dir, {"--no-rt", "-c", "telemetry start --rate 1000 --to file:rec.ndjson; sim hold 90; mode fixed; wait 30"});
+      dir, {"--no-rt", "-c", "telemetry start --rate 1000 --to file:rec.ndjson; sim hold 90; enable; mode fixed; wait 30"});
   ASSERT_GT(pid, 0);
   wait_for_bytes(dir / "rec.ndjson", 64 * 1024);
   kill(pid, SIGKILL);
@@ -111,7 +111,7 @@ TEST(SinksE2e, SigintOrSigtermMidRecordingClosesTheFileWithItsEndRecord) {
     SCOPED_TRACE(c.said);
     ScratchDir dir;
     const pid_t pid = spawn_exoctl(
-        dir, {"--no-rt", "-c", "telemetry start --to file:rec.ndjson; sim hold 90; mode fixed; wait 30"});
+        dir, {"--no-rt", "-c", "telemetry start --to file:rec.ndjson; sim hold 90; enable; mode fixed; wait 30"});
     ASSERT_GT(pid, 0);
     wait_for_bytes(dir / "rec.ndjson", 4 * 1024);
     kill(pid, c.signal_number);

@@ -33,6 +33,12 @@ void expect_same(const RecordFields& fast, const RecordFields& reference) {
   expect_same(fast.load_kg, reference.load_kg, "load_kg");
   expect_same(fast.seconds, reference.seconds, "seconds");
   expect_same(fast.state, reference.state, "state");
+  expect_same(fast.tick, reference.tick, "tick");
+  expect_same(fast.code, reference.code, "code");
+  expect_same(fast.sensor, reference.sensor, "sensor");
+  expect_same(fast.value, reference.value, "value");
+  expect_same(fast.reaction, reference.reaction, "reaction");
+  expect_same(fast.recorder, reference.recorder, "recorder");
   for (size_t a = 0; a < fast.arms.size(); ++a) {
     SCOPED_TRACE(a == 0 ? "left" : "right");
     const ArmFields& f = fast.arms[a];
@@ -74,6 +80,13 @@ TEST(ParseRecord, FastPathTakesTheEncodersLinesAndAgreesWithNlohmann) {
        R"("condition":"EXO-Fixed","task":"D","load_kg":0,"seconds":120})",
        true},
       {R"({"type":"event","v":1,"t":2,"event":"protocol","state":"abort","label":"p:3: x"})", true},
+      {R"({"type":"fault","v":1,"tick":1200,"t":1.2,"code":"sensor_nan","sensor":"angle","arm":"left",)"
+       R"("value":null,"reaction":"ss1"})",
+       true},
+      {R"({"type":"sample","v":1,"t":1.201,"seq":120,"recorder":true,"mode":"off","state":"fault",)"
+       R"("left":{"theta_deg":1,"enabled":false},"right":{"inhibited":true}})",
+       true},
+      {R"({"type":"event","v":1,"t":2,"event":"clear","cleared":false})", true},
       {R"({"type":"sample","t":1,"left":{"level":4,"tau_Nm":2.5,"effort_Nm":null,"load_kg":3},)"
        R"("right":{"tau_des_Nm":4.5,"tau_j_Nm":4.25,"effort_Nm":-1.5}})",
        true},
@@ -143,6 +156,43 @@ TEST(ParseRecord, TrialEventAndEffortSampleGiveTheirMembers) {
   EXPECT_EQ(fields.arms[1].tau_des_Nm.number, 4.5);
   EXPECT_EQ(fields.arms[1].tau_j_Nm.number, 4.25);
   EXPECT_EQ(fields.arms[1].effort_Nm.number, -1.5);
+}
+
+TEST(ParseRecord, FaultRecordAndRecorderSampleGiveTheirMembers) {
+  for (const bool fast : {true, false}) {
+    SCOPED_TRACE(fast ? "fast path" : "nlohmann");
+    RecordFields fields;
+    std::string error;
+    std::string fault;
+    encode_fault({FaultCode::kOvercurrent, FaultSource::kDrive, 1, 4321, 4.321, 12.5, Reaction::kSto}, &fault);
+    fault.pop_back();
+    ASSERT_TRUE(fast ? parse_record_fast(fault, &fields) : parse_record_reference(fault, &fields, &error))
+        << error;
+    EXPECT_EQ(fields.type.text, "fault");
+    EXPECT_EQ(fields.tick.number, 4321);
+    EXPECT_EQ(fields.t.number, 4.321);
+    EXPECT_EQ(fields.code.text, "overcurrent");
+    EXPECT_EQ(fields.sensor.text, "drive");
+    EXPECT_EQ(fields.arm.text, "right");
+    EXPECT_EQ(fields.value.number, 12.5);
+    EXPECT_EQ(fields.reaction.text, "sto");
+    EXPECT_FALSE(fields.recorder_sample());
+
+    Sample sample;
+    sample.state = SafetyState::kFault;
+    std::string recorded;
+    encode_sample(sample, 7, kHpulseSampleFields, &recorded, /*recorder=*/true);
+    recorded.pop_back();
+    ASSERT_TRUE(fast ? parse_record_fast(recorded, &fields)
+                     : parse_record_reference(recorded, &fields, &error))
+        << error;
+    EXPECT_TRUE(fields.recorder_sample());
+    EXPECT_EQ(fields.state.text, "fault");
+    const std::string plain = R"({"type":"sample","t":1,"recorder":false,"left":{"theta_deg":1}})";
+    ASSERT_TRUE(fast ? parse_record_fast(plain, &fields) : parse_record_reference(plain, &fields, &error));
+    EXPECT_TRUE(fields.recorder.is(Kind::kFalse));
+    EXPECT_FALSE(fields.recorder_sample());
+  }
 }
 
 TEST(ParseRecord, FieldsOfThePreviousLineAreCleared) {

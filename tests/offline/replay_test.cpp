@@ -248,6 +248,48 @@ TEST(RunReplay, MarksArePassedThroughInTimeOrder) {
                        "mark inside the second", "window left", "window right", "mark after"}));
 }
 
+TEST(RunReplay, ARecordingWithAFaultReplaysLikeOneWithoutItsFlightRecorderSamples) {
+  // A 100 Hz recording of a 1 kHz loop; the copy with a fault at 5 s also has every
+  // tick within 2 s of it, the fault record, the safety events and `state`.
+  const Trace hold = static_hold(100, 12.5, 4);
+  constexpr uint64_t kFaultTick = 5000;
+  std::string plain, with_fault;
+  for (size_t i = 0; i < hold.size(); ++i) {
+    Sample sample;
+    sample.tick = i * 10;
+    sample.t_s = hold.t_s[i];
+    sample.state = sample.tick < kFaultTick ? SafetyState::kEnabled : SafetyState::kFault;
+    sample.arm[0].theta_deg = hold.theta_deg[0][i];
+    sample.arm[1].theta_deg = hold.theta_deg[1][i];
+    encode_sample(sample, i, kFieldThetaDeg, &plain);
+    encode_sample(sample, i, kFieldThetaDeg | kFieldState, &with_fault);
+    if (sample.tick == kFaultTick) {
+      encode_fault({FaultCode::kSensorJump, FaultSource::kAngle, 1, kFaultTick, 5, 900, Reaction::kHold},
+                   &with_fault);
+      EventRecord refused;
+      refused.kind = EventKind::kEnableRefused;
+      refused.t_s = 5;
+      std::snprintf(refused.label.data(), refused.label.size(), "fault latched");
+      encode_event(refused, &with_fault);
+    }
+    for (uint64_t tick = sample.tick + 1; tick < sample.tick + 10; ++tick) {
+      if (tick + 2000 < kFaultTick || tick > kFaultTick + 2000) continue;
+      Sample extra = sample;
+      extra.tick = tick;
+      extra.t_s = static_cast<double>(tick) / 1000;
+      extra.arm[0].theta_deg = 20;  // would pull a window's level down if it were used
+      encode_sample(extra, i, kFieldThetaDeg | kFieldState, &with_fault, /*recorder=*/true);
+    }
+  }
+  const Output expected = replay(write_temp_file("no_fault.ndjson", plain));
+  ASSERT_EQ(expected.code, kExitOk) << expected.err;
+  const Output run = replay(write_temp_file("fault.ndjson", with_fault));
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  EXPECT_EQ(run.err, "");
+  EXPECT_EQ(test::lines_of(run.out).size(), 4u);
+  EXPECT_EQ(run.out, expected.out);
+}
+
 TEST(RunReplay, GapsInTimeAreWarnedAbout) {
   Trace trace = static_hold(100, 12, 2);
   for (size_t i = 300; i < trace.size(); ++i) trace.t_s[i] += 0.5;

@@ -122,6 +122,69 @@ TEST(RunReport, ReportsAReplayByMark) {
             "overhead  right        2    6.00  6.00  6.00  0.00\n");
 }
 
+/// kHandMade with what a recording of the safety supervisor adds: `state` in samples,
+/// fault records, flight recorder samples and the safety events.
+std::string with_faults() {
+  return std::string(kHandMade) +
+         R"({"type":"sample","v":1,"t":42.5,"seq":4250,"mode":"adaptive","state":"enabled","left":{"level":5}}
+{"type":"fault","v":1,"tick":42501,"t":42.501,"code":"sensor_nan","sensor":"angle","arm":"left","value":null,"reaction":"hold"}
+{"type":"sample","v":1,"t":42.501,"seq":4250,"recorder":true,"mode":"adaptive","state":"fault","left":{"level":5}}
+{"type":"event","v":1,"t":43,"event":"enable_refused","reason":"fault latched"}
+{"type":"event","v":1,"t":44,"event":"clear","cleared":true}
+{"type":"event","v":1,"t":45,"event":"home","state":"done"}
+{"type":"fault","v":1,"tick":46000,"t":46,"code":"estop","sensor":"none","arm":null,"value":0,"reaction":"hold"}
+{"type":"event","v":1,"t":47,"event":"safe_stop","ramp":true}
+)";
+}
+
+TEST(RunReport, FaultsOfTheRecordingAreListedAfterTheTables) {
+  const Output run = report(write_temp_file("faults.ndjson", with_faults()), false);
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  EXPECT_EQ(run.err, "");
+  EXPECT_EQ(run.out,
+            "level per mark and arm: the algorithm's window levels\n"
+            "label    arm    windows  median    q1    q3   iqr\n"
+            "(start)  left         1    6.00  6.00  6.00  0.00\n"
+            "A        left         5    3.00  2.00  4.00  2.00\n"
+            "A        right        2    5.50  5.25  5.75  0.50\n"
+            "B        left         1    0.00  0.00  0.00  0.00\n"
+            "\n"
+            "faults latched by the safety supervisor: 2\n"
+            "t_s     code        sensor  arm   reaction\n"
+            "42.501  sensor_nan  angle   left  hold\n"
+            "46.000  estop       none    -     hold\n");
+}
+
+TEST(RunReport, JsonReportHoldsTheFaultsAndAnEmptyListWithoutThem) {
+  const Output run = report(write_temp_file("faults_json.ndjson", with_faults()), true);
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  const nlohmann::json doc = nlohmann::json::parse(run.out);
+  EXPECT_EQ(doc["faults"], nlohmann::json::parse(R"([
+      {"t":42.501,"tick":42501,"code":"sensor_nan","sensor":"angle","arm":"left","value":null,"reaction":"hold"},
+      {"t":46,"tick":46000,"code":"estop","sensor":"none","arm":null,"value":0,"reaction":"hold"}])"));
+  EXPECT_EQ(doc["rows"].size(), 4u);
+  const Output without = report(write_temp_file("no_faults_json.ndjson", kHandMade), true);
+  ASSERT_EQ(without.code, kExitOk) << without.err;
+  EXPECT_EQ(nlohmann::json::parse(without.out)["faults"], nlohmann::json::array());
+}
+
+TEST(RunReport, ARecordingWithFaultsOnlyGivesTheFaultsTable) {
+  // A session that faulted before the first window closed: lenient about what it
+  // does not need (no sensor, an unknown reaction).
+  const std::string text =
+      R"({"type":"header","v":1,"program":"exoctl","flight_recorder":{"before_s":2,"after_s":2}}
+{"type":"sample","v":1,"t":0.5,"seq":50,"mode":"fixed","state":"enabled","left":{"theta_deg":80}}
+{"type":"fault","t":0.75,"code":"watchdog","arm":null,"reaction":"later"}
+{"type":"end","v":1,"t":0.8,"reason":"stop","samples":1,"dropped":0}
+)";
+  const Output run = report(write_temp_file("only_faults.ndjson", text), false);
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  EXPECT_EQ(run.out,
+            "faults latched by the safety supervisor: 1\n"
+            "t_s    code      sensor  arm  reaction\n"
+            "0.750  watchdog  -       -    later\n");
+}
+
 TEST(RunReport, BadInputGivesItsExitCodeAndFileLine) {
   const std::string window = std::string(R"({"type":"window","arm":"left","level":1})") + "\n";
   struct Case {
@@ -144,6 +207,10 @@ TEST(RunReport, BadInputGivesItsExitCodeAndFileLine) {
        ":3: window 'level' is missing"},
       {"mark without label", R"({"type":"event","event":"mark","t":1})",
        ":1: mark without a string 'label'"},
+      {"fault without t", R"({"type":"fault","code":"estop"})", ":1: fault 't' is missing"},
+      {"fault t null", R"({"type":"fault","t":null,"code":"estop"})", ":1: fault 't' is null"},
+      {"fault code not a string", window + R"({"type":"fault","t":1,"code":3})",
+       ":2: fault 'code' is not a string"},
       {"no windows", R"({"type":"event","event":"mark","label":"a"})", ": no window records"},
       {"empty file", "", ": no window records"},
   };

@@ -201,7 +201,7 @@ TEST(ReportTrials, JsonHoldsEveryTableAndTheTrialsUnderStableKeys) {
   for (const auto& [key, value] : doc.items()) keys.push_back(key);
   EXPECT_EQ(keys, (std::vector<std::string>{"type", "v", "rows", "levels", "effort_model",
                                             "baseline", "effort", "assistance", "trials",
-                                            "incomplete_trials"}));
+                                            "incomplete_trials", "faults"}));
   EXPECT_EQ(doc["rows"].size(), 0u);
   EXPECT_EQ(doc["levels"].size(), 4u);
   EXPECT_EQ(doc["levels"][0]["source"], "sample");
@@ -310,6 +310,38 @@ TEST(ReportTrials, AWornOffEventMakesTheSpringTorqueCountAsZeroUntilWornOn) {
     if (not_worn) ++not_worn_rows;
   }
   EXPECT_EQ(not_worn_rows, 2);  // one per arm
+}
+
+TEST(ReportTrials, FlightRecorderSamplesAroundAFaultAreLeftOutOfTheTrialStatistics) {
+  // A 100 Hz recording: effort 3 N·m at its own rate; the full-rate samples the flight
+  // recorder added around a fault carry 30 N·m and level 0, and must not count.
+  std::string text;
+  double t = 0;
+  FixtureTrial trial{1, 1, "S01", "EXO-Fixed", "D", 0};
+  text += trial_event("trial_start", trial, t);
+  for (int i = 0; i < 4; ++i) {
+    text += test::hpulse_sample(t += 0.01, 4, 2, 3);
+    for (int k = 1; k < 10; ++k) {
+      std::string extra = test::hpulse_sample(t + k * 0.001, 0, 2, 30);
+      extra.insert(extra.find(",\"mode\""), ",\"recorder\":true");
+      text += extra;
+    }
+  }
+  text += R"({"type":"fault","v":1,"tick":15,"t":0.015,"code":"spindle_stall","sensor":"spindle",)"
+          R"("arm":"right","value":0.5,"reaction":"hold"})" "\n";
+  text += trial_event("trial_end", trial, t += 0.01);
+  const Output run = report("recorder_trial.ndjson", text, true);
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  const nlohmann::json doc = nlohmann::json::parse(run.out);
+  ASSERT_EQ(doc["trials"].size(), 2u);
+  for (const nlohmann::json& arm : doc["trials"]) {
+    SCOPED_TRACE(arm.dump());
+    EXPECT_EQ(arm["samples"], 4);
+    EXPECT_EQ(arm["level_median"], 4);
+    EXPECT_DOUBLE_EQ(arm["flexor_rms_Nm"].get<double>(), 3);
+  }
+  ASSERT_EQ(doc["faults"].size(), 1u);
+  EXPECT_EQ(doc["faults"][0]["code"], "spindle_stall");
 }
 
 TEST(ReportTrials, AbortedTrialIsLeftOutWithANote) {

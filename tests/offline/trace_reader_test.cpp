@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -210,6 +211,35 @@ TEST(ReadTrace, NdjsonRecordingGivesSamplesVelocitiesAndMarks) {
   ASSERT_EQ(read.trace.marks.size(), 2u);
   EXPECT_EQ(read.trace.marks[0], (std::pair<double, std::string>{0.01, "task A"}));
   EXPECT_EQ(read.trace.marks[1], (std::pair<double, std::string>{0.03, "pause \"long\""}));
+}
+
+TEST(ReadTrace, NdjsonRecordingWithAFaultSkipsTheFlightRecorderSamplesAndTheSafetyRecords) {
+  // 100 Hz recording of a 1 kHz loop: a fault at tick 25 brings ticks 21..29 in at full rate.
+  std::string text;
+  for (uint64_t tick = 0; tick <= 40; ++tick) {
+    const bool on_grid = tick % 10 == 0;
+    if (!on_grid && (tick < 21 || tick > 29)) continue;
+    Sample sample;
+    sample.tick = tick;
+    sample.t_s = static_cast<double>(tick) / 1000;
+    sample.state = tick < 25 ? SafetyState::kEnabled : SafetyState::kFault;
+    sample.arm[0].theta_deg = static_cast<double>(tick);
+    encode_sample(sample, tick / 10, kHpulseSampleFields, &text, /*recorder=*/!on_grid);
+    if (tick == 25) {
+      encode_fault({FaultCode::kSensorNan, FaultSource::kAngle, 0, 25, 0.025, std::nan(""), Reaction::kHold}, &text);
+    }
+  }
+  for (EventKind kind : {EventKind::kClear, EventKind::kHome, EventKind::kSafeStop, EventKind::kEnableRefused}) {
+    EventRecord event;
+    event.kind = kind;
+    event.t_s = 0.04;
+    encode_event(event, &text);
+  }
+  const TraceResult read = read_trace(write_temp_file("rec_fault.ndjson", text));
+  ASSERT_TRUE(read.ok()) << read.error.message;
+  EXPECT_EQ(read.trace.t_s, (Values{0, 0.01, 0.02, 0.03, 0.04}));
+  EXPECT_EQ(read.trace.theta_deg[kLeft], (Values{0, 10, 20, 30, 40}));
+  EXPECT_TRUE(read.trace.marks.empty());
 }
 
 TEST(ReadTrace, NdjsonRecordingWithoutVelocityHasNoVelocityColumn) {

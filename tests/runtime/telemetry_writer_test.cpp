@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -37,11 +40,12 @@ struct Captured {
   }
 };
 
-/// A sink that keeps everything in memory, or fails on its first write.
+/// A sink that keeps everything in memory, or fails on its first write; a recording
+/// unless made live (like stdout).
 class CaptureSink final : public Sink {
  public:
-  explicit CaptureSink(std::shared_ptr<Captured> captured, bool fails = false)
-      : captured_(std::move(captured)), fails_(fails) {}
+  explicit CaptureSink(std::shared_ptr<Captured> captured, bool fails = false, bool live = false)
+      : captured_(std::move(captured)), fails_(fails), live_(live) {}
   ~CaptureSink() override {
     std::lock_guard<std::mutex> lock(captured_->mutex);
     captured_->destroyed = true;
@@ -59,10 +63,12 @@ class CaptureSink final : public Sink {
     return Status::Ok();
   }
   std::string describe() const override { return "capture"; }
+  bool live() const override { return live_; }
 
  private:
   std::shared_ptr<Captured> captured_;
   bool fails_;
+  bool live_;
 };
 
 Record sample_record(uint64_t tick) {
@@ -89,6 +95,14 @@ Record mark_record(uint64_t tick) {
   record.event.tick = tick;
   record.event.t_s = static_cast<double>(tick) / kLoopRate_Hz;
   record.event.label[0] = 'm';
+  return record;
+}
+
+Record fault_record(uint64_t tick) {
+  Record record;
+  record.kind = RecordKind::kFault;
+  record.fault = {FaultCode::kSensorJump, FaultSource::kAngle, 1, tick,
+                  static_cast<double>(tick) / kLoopRate_Hz, 720, Reaction::kHold};
   return record;
 }
 
@@ -126,10 +140,10 @@ class TelemetryWriterTest : public testing::Test {
     for (uint64_t tick = first_tick; tick < end_tick; ++tick) push(sample_record(tick));
   }
   std::shared_ptr<Captured> add(const StreamConfig& config, int* id = nullptr,
-                                std::string header = "") {
+                                std::string header = "", bool live = false) {
     auto captured = std::make_shared<Captured>();
-    const int added =
-        writer_.add_stream(std::make_unique<CaptureSink>(captured), config, std::move(header));
+    const int added = writer_.add_stream(std::make_unique<CaptureSink>(captured, false, live), config,
+                                         std::move(header));
     EXPECT_GT(added, 0);
     if (id != nullptr) *id = added;
     return captured;
@@ -531,6 +545,200 @@ TEST_F(TelemetryWriterTest, TheThreadDrainsWhileTheLoopPushesAndLosesNothing) {
   ASSERT_FALSE(late_seqs.empty());
   EXPECT_GE(late_seqs.front(), 250u);
   EXPECT_EQ(late_captured->records().back()["reason"], "stop");
+}
+
+/// Ticks of the sample records, from their t.
+std::vector<uint64_t> sample_ticks(const std::vector<json>& records) {
+  std::vector<uint64_t> ticks;
+  for (const json& record : of_type(records, "sample")) {
+    ticks.push_back(static_cast<uint64_t>(std::llround(record["t"].get<double>() * kLoopRate_Hz)));
+  }
+  return ticks;
+}
+
+/// Ticks in [first, end) that are multiples of `divisor` or within [fault − before,
+/// fault + after] of one of `faults`.
+std::vector<uint64_t> expected_ticks(uint64_t first, uint64_t end, uint64_t divisor,
+                                     const std::vector<uint64_t>& faults, uint64_t before, uint64_t after) {
+  std::vector<uint64_t> ticks;
+  for (uint64_t tick = first; tick < end; ++tick) {
+    bool near = false;
+    for (uint64_t fault : faults) near = near || (tick + before >= fault && tick <= fault + after);
+    if (tick % divisor == 0 || near) ticks.push_back(tick);
+  }
+  return ticks;
+}
+
+/// The flight recorder at the issue's window: 2 s before and 2 s after a fault.
+class FlightRecorderWriterTest : public TelemetryWriterTest {
+ protected:
+  static constexpr uint64_t kWindowTicks = 2000;
+  void SetUp() override { writer_.set_flight_recorder(2, 2); }
+};
+
+TEST_F(FlightRecorderWriterTest, ADecimatedRecordingGetsEveryTickWithinTwoSecondsOfAFault) {
+  constexpr uint64_t kFault = 5000;
+  int id = 0;
+  const auto captured = add({.rate_Hz = 100}, &id, R"({"type":"header","v":1})");
+  push_samples(0, kFault + 1);
+  push(fault_record(kFault));  // the loop reports a fault after its tick's sample
+  push(mark_record(kFault + 1));
+  push_samples(kFault + 1, 10000);
+  push(end_record(9999));
+  writer_.drain_now();
+  const std::vector<json> records = captured->records();  // every line parses
+  const std::vector<uint64_t> ticks = sample_ticks(records);
+  EXPECT_EQ(ticks, expected_ticks(0, 10000, 10, {kFault}, kWindowTicks, kWindowTicks));
+  EXPECT_TRUE(std::adjacent_find(ticks.begin(), ticks.end(), std::greater_equal<>()) == ticks.end())
+      << "ticks not strictly increasing";
+  EXPECT_EQ(std::count_if(ticks.begin(), ticks.end(),
+                          [](uint64_t t) { return t >= kFault - kWindowTicks && t <= kFault + kWindowTicks; }),
+            2 * kWindowTicks + 1);
+  // Off-grid samples say so; the rest is the stream's usual content, in tick order.
+  for (const json& sample : of_type(records, "sample")) {
+    const auto tick = static_cast<uint64_t>(std::llround(sample["t"].get<double>() * kLoopRate_Hz));
+    ASSERT_EQ(sample.contains("recorder"), tick % 10 != 0) << sample;
+    EXPECT_EQ(sample["seq"], tick / 10);
+    EXPECT_EQ(sample["left"]["theta_deg"].get<double>(), static_cast<double>(tick % 180));
+  }
+  double last_t = -1;
+  std::vector<std::string> others;
+  for (const json& record : records) {
+    if (record["type"] == "header") continue;
+    EXPECT_GE(record["t"].get<double>(), last_t) << record;
+    last_t = record["t"];
+    if (record["type"] != "sample") others.push_back(record["type"]);
+  }
+  EXPECT_EQ(others, (std::vector<std::string>{"fault", "event", "end"}));
+  EXPECT_EQ(of_type(records, "fault")[0],
+            json::parse(R"({"type":"fault","v":1,"tick":5000,"t":5,"code":"sensor_jump","sensor":"angle",
+                            "arm":"right","value":720,"reaction":"hold"})"));
+  EXPECT_EQ(records.back()["samples"], ticks.size());
+  EXPECT_EQ(info(id).records_written, records.size());
+}
+
+TEST_F(FlightRecorderWriterTest, WithoutAFaultADecimatedRecordingHasOnlyItsOwnRate) {
+  const auto captured = add({.rate_Hz = 100});
+  push_samples(0, 6000);
+  push(end_record(5999));
+  writer_.drain_now();
+  const std::vector<json> records = captured->records();
+  EXPECT_EQ(sample_ticks(records), expected_ticks(0, 6000, 10, {}, 0, 0));
+  for (const json& sample : of_type(records, "sample")) EXPECT_FALSE(sample.contains("recorder"));
+}
+
+TEST_F(FlightRecorderWriterTest, ARecordingIsHeldBackByTheWindowBeforeAFaultAtMost) {
+  const auto captured = add({.rate_Hz = 100});
+  push_samples(0, 5000);
+  writer_.drain_now();
+  const std::vector<uint64_t> ticks = sample_ticks(captured->records());
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_GE(ticks.back() + kWindowTicks + 10, 4999u);
+  EXPECT_LT(ticks.back(), 4999u - kWindowTicks);
+}
+
+TEST_F(FlightRecorderWriterTest, StoppingInTheMiddleOfTheAfterWindowWritesWhatIsHeld) {
+  constexpr uint64_t kFault = 3000;
+  struct Case {
+    const char* name;
+    bool stop_stream;  // else the writer stops (SIGINT / SIGTERM: shutdown)
+    const char* reason;
+  };
+  for (const Case& c : {Case{"telemetry stop", true, "telemetry_stop"}, Case{"writer stop", false, "shutdown"}}) {
+    SCOPED_TRACE(c.name);
+    int id = 0;
+    const auto captured = add({.rate_Hz = 100, .start_tick = 0}, &id);
+    push_samples(0, kFault + 1);
+    push(fault_record(kFault));
+    push_samples(kFault + 1, kFault + 500);
+    if (c.stop_stream) {
+      ASSERT_TRUE(writer_.stop_stream(id, kFault + 500));
+      push_samples(kFault + 500, kFault + 502);
+      writer_.drain_now();
+    } else {
+      writer_.stop();
+    }
+    const std::vector<json> records = captured->records();
+    EXPECT_EQ(sample_ticks(records), expected_ticks(0, kFault + 500, 10, {kFault}, kWindowTicks, kWindowTicks));
+    ASSERT_FALSE(records.empty());
+    EXPECT_EQ(records.back()["type"], "end");
+    EXPECT_EQ(records.back()["reason"], c.reason);
+    EXPECT_EQ(records.back()["samples"], sample_ticks(records).size());
+    EXPECT_TRUE(info(id).stopped);
+  }
+}
+
+TEST_F(FlightRecorderWriterTest, LiveAndFullRateStreamsAreNeitherHeldBackNorChanged) {
+  const auto live = add({.rate_Hz = 100}, nullptr, "", /*live=*/true);
+  const auto full_rate = add({.rate_Hz = 1000});
+  push_samples(0, 3001);
+  push(fault_record(3000));
+  push_samples(3001, 3011);
+  writer_.drain_now();
+  EXPECT_EQ(sample_ticks(live->records()), expected_ticks(0, 3011, 10, {}, 0, 0));
+  EXPECT_EQ(sample_ticks(full_rate->records()), expected_ticks(0, 3011, 1, {}, 0, 0));
+  for (const auto& captured : {live, full_rate}) {
+    const std::vector<json> records = captured->records();
+    EXPECT_EQ(of_type(records, "fault").size(), 1u);
+    for (const json& sample : of_type(records, "sample")) EXPECT_FALSE(sample.contains("recorder"));
+  }
+}
+
+TEST_F(FlightRecorderWriterTest, OverlappingFaultsShareTheirWindowsAndEachFaultIsRecorded) {
+  const auto captured = add({.rate_Hz = 50});
+  const std::vector<uint64_t> faults = {2500, 3500, 9000};
+  uint64_t tick = 0;
+  for (uint64_t fault : faults) {
+    push_samples(tick, fault + 1);
+    push(fault_record(fault));
+    tick = fault + 1;
+  }
+  push_samples(tick, 12000);
+  push(end_record(11999));
+  writer_.drain_now();
+  const std::vector<json> records = captured->records();
+  EXPECT_EQ(sample_ticks(records), expected_ticks(0, 12000, 20, faults, kWindowTicks, kWindowTicks));
+  EXPECT_EQ(of_type(records, "fault").size(), faults.size());
+}
+
+TEST_F(TelemetryWriterTest, TheFlightRecorderIsOffUntilSetAndRefusesNonsenseAsOff) {
+  struct Case {
+    double before_s, after_s;
+    double expected_before_s, expected_after_s;
+  };
+  const Case cases[] = {{2, 2, 2, 2},
+                        {0.0004, 1.5, 0, 1.5},  // under half a tick: none
+                        {-1, std::numeric_limits<double>::quiet_NaN(), 0, 0},
+                        {0, 0, 0, 0}};
+  EXPECT_EQ(writer_.flight_recorder().before_s, 0);
+  EXPECT_EQ(writer_.flight_recorder().after_s, 0);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(testing::Message() << c.before_s << " " << c.after_s);
+    writer_.set_flight_recorder(c.before_s, c.after_s);
+    EXPECT_EQ(writer_.flight_recorder().before_s, c.expected_before_s);
+    EXPECT_EQ(writer_.flight_recorder().after_s, c.expected_after_s);
+  }
+}
+
+TEST_F(TelemetryWriterTest, EveryStreamWritesFaultRecordsWhateverItSelects) {
+  const auto samples_only = add({.rate_Hz = 100, .windows = false, .events = false});
+  const auto events_only = add({.rate_Hz = 100, .samples = false, .windows = false});
+  const auto later = add({.rate_Hz = 100, .start_tick = 20});
+  push_samples(0, 11);
+  push(fault_record(10));
+  push_samples(11, 30);
+  push(fault_record(25));
+  writer_.drain_now();
+  const auto fault_ticks = [](const std::shared_ptr<Captured>& captured) {
+    std::vector<uint64_t> ticks;
+    for (const json& fault : of_type(captured->records(), "fault")) ticks.push_back(fault["tick"]);
+    return ticks;
+  };
+  EXPECT_EQ(fault_ticks(samples_only), (std::vector<uint64_t>{10, 25}));
+  EXPECT_EQ(fault_ticks(events_only), (std::vector<uint64_t>{10, 25}));
+  EXPECT_EQ(fault_ticks(later), (std::vector<uint64_t>{25}));
+  // Without the flight recorder a decimated recording keeps its rate.
+  EXPECT_EQ(seqs(samples_only->records()), (std::vector<uint64_t>{0, 1, 2}));
 }
 
 }  // namespace

@@ -112,7 +112,42 @@ TEST(NdjsonEncoder, SampleKeysComeInTheDocumentedOrder) {
   std::string line;
   encode_sample(random_sample(&rng), 3, kHpulseSampleFields, &line);
   EXPECT_EQ(keys_in_order(line),
-            (std::vector<std::string>{"type", "v", "t", "seq", "mode", "left", "right"}));
+            (std::vector<std::string>{"type", "v", "t", "seq", "mode", "state", "left", "right"}));
+}
+
+TEST(NdjsonEncoder, SampleStateNamesTheSupervisorsStateWhenSelected) {
+  struct Case {
+    SafetyState state;
+    const char* name;
+  };
+  const Case cases[] = {{SafetyState::kDisabled, "disabled"}, {SafetyState::kEnabled, "enabled"},
+                        {SafetyState::kStopping, "stopping"}, {SafetyState::kFault, "fault"},
+                        {SafetyState::kHoming, "homing"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Sample sample;
+    sample.t_s = 1.5;
+    sample.mode = Mode::kAdaptive;
+    sample.state = c.state;
+    std::string line;
+    encode_sample(sample, 150, kFieldState | kFieldLevel, &line);
+    EXPECT_EQ(line, std::string(R"({"type":"sample","v":1,"t":1.5,"seq":150,"mode":"adaptive","state":")") +
+                        c.name + R"(","left":{"level":0},"right":{"level":0}})" + "\n");
+    line.clear();
+    encode_sample(sample, 150, kFieldLevel, &line);
+    EXPECT_EQ(line, R"({"type":"sample","v":1,"t":1.5,"seq":150,"mode":"adaptive","left":{"level":0},)"
+                    R"("right":{"level":0}})" "\n");
+  }
+}
+
+TEST(NdjsonEncoder, AFlightRecorderSampleIsMarkedAfterItsSeq) {
+  Sample sample;
+  sample.t_s = 0.123;
+  sample.state = SafetyState::kFault;
+  std::string line;
+  encode_sample(sample, 12, kFieldState | kFieldTauNm, &line, /*recorder=*/true);
+  EXPECT_EQ(line, R"({"type":"sample","v":1,"t":0.123,"seq":12,"recorder":true,"mode":"off","state":"fault",)"
+                  R"("left":{"tau_Nm":0},"right":{"tau_Nm":0}})" "\n");
 }
 
 TEST(NdjsonEncoder, SampleArmObjectsHoldOnlyTheSelectedFieldsInEnumOrder) {
@@ -143,7 +178,7 @@ TEST(NdjsonEncoder, SampleArmObjectsHoldOnlyTheSelectedFieldsInEnumOrder) {
     const size_t left = line.find("\"left\":") + 7;
     EXPECT_EQ(line.substr(left, line.find('}', left) + 1 - left), c.expected_left);
     const json parsed = parse_line(line);
-    EXPECT_EQ(parsed["right"].size(), static_cast<size_t>(std::popcount(c.fields)));
+    EXPECT_EQ(parsed["right"].size(), static_cast<size_t>(std::popcount(c.fields & kArmSampleFields)));
   }
 }
 
@@ -326,6 +361,20 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
   worn_on.value = 1;
   EventRecord worn_off = worn_on;
   worn_off.value = 0;
+  EventRecord cleared = event_with_label(EventKind::kClear, "");
+  cleared.value = 1;
+  EventRecord clear_refused = cleared;
+  clear_refused.value = 0;
+  EventRecord home_start = event_with_label(EventKind::kHome, "");
+  home_start.value = static_cast<double>(HomeState::kStart);
+  EventRecord home_done = home_start;
+  home_done.value = static_cast<double>(HomeState::kDone);
+  EventRecord home_failed = home_start;
+  home_failed.value = static_cast<double>(HomeState::kFailed);
+  EventRecord ramp = event_with_label(EventKind::kSafeStop, "");
+  ramp.value = 1;
+  EventRecord at_once = ramp;
+  at_once.value = 0;
   const Case cases[] = {
       {event_with_label(EventKind::kMark, "lift 1"),
        R"({"type":"event","v":1,"t":2.5,"event":"mark","label":"lift 1"})"},
@@ -355,6 +404,15 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
        R"("trial":0,"trials":0,"subject":"","condition":"","task":""})"},
       {worn_on, R"({"type":"event","v":1,"t":2.5,"event":"worn","state":"on"})"},
       {worn_off, R"({"type":"event","v":1,"t":2.5,"event":"worn","state":"off"})"},
+      {cleared, R"({"type":"event","v":1,"t":2.5,"event":"clear","cleared":true})"},
+      {clear_refused, R"({"type":"event","v":1,"t":2.5,"event":"clear","cleared":false})"},
+      {home_start, R"({"type":"event","v":1,"t":2.5,"event":"home","state":"start"})"},
+      {home_done, R"({"type":"event","v":1,"t":2.5,"event":"home","state":"done"})"},
+      {home_failed, R"({"type":"event","v":1,"t":2.5,"event":"home","state":"failed"})"},
+      {ramp, R"({"type":"event","v":1,"t":2.5,"event":"safe_stop","ramp":true})"},
+      {at_once, R"({"type":"event","v":1,"t":2.5,"event":"safe_stop","ramp":false})"},
+      {event_with_label(EventKind::kEnableRefused, "homing required"),
+       R"({"type":"event","v":1,"t":2.5,"event":"enable_refused","reason":"homing required"})"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.expected);
@@ -362,6 +420,37 @@ TEST(NdjsonEncoder, EventsOfEveryKindHaveTheirDocumentedForm) {
     encode_event(c.event, &line);
     EXPECT_EQ(line, c.expected + "\n");
     parse_line(line);
+  }
+}
+
+TEST(NdjsonEncoder, FaultRecordsNameCodeSensorArmAndReaction) {
+  struct Case {
+    FaultRecord fault;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {{FaultCode::kSensorNan, FaultSource::kAngle, 0, 12345, 12.345, kNaN, Reaction::kSs1},
+       R"({"type":"fault","v":1,"tick":12345,"t":12.345,"code":"sensor_nan","sensor":"angle",)"
+       R"("arm":"left","value":null,"reaction":"ss1"})"},
+      {{FaultCode::kOvercurrent, FaultSource::kDrive, 1, 7, 0.007, 12.5, Reaction::kSto},
+       R"({"type":"fault","v":1,"tick":7,"t":0.007,"code":"overcurrent","sensor":"drive",)"
+       R"("arm":"right","value":12.5,"reaction":"sto"})"},
+      {{FaultCode::kEstop, FaultSource::kNone, -1, 0, 0, 0, Reaction::kHold},
+       R"({"type":"fault","v":1,"tick":0,"t":0,"code":"estop","sensor":"none",)"
+       R"("arm":null,"value":0,"reaction":"hold"})"},
+      {{FaultCode::kWatchdog, FaultSource::kLoop, -1, 18446744073709551615u, 1e300, -kInf, Reaction::kSto},
+       R"({"type":"fault","v":1,"tick":18446744073709551615,"t":1e+300,"code":"watchdog","sensor":"loop",)"
+       R"("arm":null,"value":null,"reaction":"sto"})"},
+      {{FaultCode::kSpindleSensorLost, FaultSource::kSpindle, 1, 99, 0.099, -2.25, Reaction::kHold},
+       R"({"type":"fault","v":1,"tick":99,"t":0.099,"code":"spindle_sensor_lost","sensor":"spindle",)"
+       R"("arm":"right","value":-2.25,"reaction":"hold"})"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.expected);
+    std::string line = "x";
+    encode_fault(c.fault, &line);
+    EXPECT_EQ(line, "x" + c.expected + "\n");
+    parse_line(line.substr(1));
   }
 }
 
@@ -507,7 +596,8 @@ TEST(SampleFields, NamesMatchTheirBits) {
                         {kFieldLevelCmd, "level_cmd"}, {kFieldLevel, "level"},
                         {kFieldSpringMm, "spring_mm"}, {kFieldTauNm, "tau_Nm"},
                         {kFieldEffortNm, "effort_Nm"}, {kFieldLoadKg, "load_kg"},
-                        {0, ""},                       {kFieldLevel | kFieldTauNm, ""}};
+                        {kFieldState, "state"},        {0, ""},
+                        {kFieldLevel | kFieldTauNm, ""}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.bit);
     EXPECT_EQ(sample_field_name(c.bit), c.name);
@@ -522,6 +612,7 @@ TEST(SampleFields, BothDevicesDefaultSetsCarryTheSimulatedSubjectsFields) {
   EXPECT_EQ(kHpulseSampleFields & kFlexosSampleFields, kCommonSampleFields);
   EXPECT_EQ(kHpulseSampleFields | kFlexosSampleFields, kEverySampleField);
   EXPECT_EQ(kFlexosSampleFields & kFieldThetaDeg, 0u);
+  EXPECT_EQ(kEverySampleField & ~kArmSampleFields, static_cast<uint32_t>(kFieldState));
 }
 
 TEST(SampleFields, ParsesCommaSeparatedListsAndNamesTheFirstUnknown) {
@@ -535,8 +626,10 @@ TEST(SampleFields, ParsesCommaSeparatedListsAndNamesTheFirstUnknown) {
       {"theta_deg", true, kFieldThetaDeg, ""},
       {"tau_Nm,theta_deg", true, kFieldTauNm | kFieldThetaDeg, ""},
       {"level, level_cmd", true, kFieldLevel | kFieldLevelCmd, ""},
-      {"theta_deg,theta_dot_dps,level_cmd,level,spring_mm,tau_Nm,effort_Nm,load_kg", true, kHpulseSampleFields, ""},
-      {"effort_Nm,load_kg", true, kCommonSampleFields, ""},
+      {"theta_deg,theta_dot_dps,level_cmd,level,spring_mm,tau_Nm,effort_Nm,load_kg,state", true,
+       kHpulseSampleFields, ""},
+      {"effort_Nm,load_kg,state", true, kCommonSampleFields, ""},
+      {"state", true, kFieldState, ""},
       {"theta_deg,angle", false, 0, "angle"},
       {"tau_nm", false, 0, "tau_nm"},
       {"level,,tau_Nm", false, 0, ""},

@@ -25,7 +25,9 @@ TEST(RecordingHeader, CarriesTheProvenanceOfARecording) {
   header.device = "hpulse";
   header.loop_rate_Hz = 1000;
   header.rate_Hz = 100;
-  header.fields = kFieldTauNm | kFieldThetaDeg;
+  header.fields = kFieldTauNm | kFieldThetaDeg | kFieldState;
+  header.recorder_before_s = 2;
+  header.recorder_after_s = 1.5;
   header.profile = &profile;
   header.profile_sha256 = std::string(64, 'a');
   header.calibration = {{"left.theta_offset_deg", -1.25}, {"right.theta_offset_deg", 0.5}};
@@ -46,7 +48,8 @@ TEST(RecordingHeader, CarriesTheProvenanceOfARecording) {
   EXPECT_EQ(parsed["device"], "hpulse");
   EXPECT_EQ(parsed["loop_rate_Hz"], 1000);
   EXPECT_EQ(parsed["rate_Hz"], 100);
-  EXPECT_EQ(parsed["fields"], json::array({"theta_deg", "tau_Nm"}));
+  EXPECT_EQ(parsed["flight_recorder"], json::parse(R"({"before_s":2,"after_s":1.5})"));
+  EXPECT_EQ(parsed["fields"], json::array({"theta_deg", "tau_Nm", "state"}));
   EXPECT_EQ(parsed["seed"].get<uint64_t>(), header.seed);
   EXPECT_EQ(parsed["subject"], "S\"07");
   EXPECT_EQ(parsed["start_wall_time"], "2024-06-11T09:30:00Z");
@@ -63,8 +66,8 @@ TEST(RecordingHeader, CarriesTheProvenanceOfARecording) {
 
 TEST(RecordingHeader, WritesNullForWhatIsNotKnown) {
   const json parsed = json::parse(encode_header(RecordingHeader{}));
-  for (const char* key : {"version", "device", "subject", "start_wall_time", "profile_path",
-                          "profile_sha256", "profile", "protocol_path", "protocol_sha256"}) {
+  for (const char* key : {"version", "device", "flight_recorder", "subject", "start_wall_time",
+                          "profile_path", "profile_sha256", "profile", "protocol_path", "protocol_sha256"}) {
     SCOPED_TRACE(key);
     ASSERT_TRUE(parsed.contains(key));
     EXPECT_TRUE(parsed[key].is_null());

@@ -65,7 +65,7 @@ TEST(TelemetrySchema, IsOneLineOfJson) {
 }
 
 TEST(TelemetrySchema, DescribesEveryRecordTypeAndEachFieldFully) {
-  for (const char* type : {"header", "sample", "window", "event", "drops", "end"}) {
+  for (const char* type : {"header", "sample", "window", "event", "fault", "drops", "end"}) {
     SCOPED_TRACE(type);
     const json* record = record_doc(type);
     ASSERT_NE(record, nullptr);
@@ -82,7 +82,7 @@ TEST(TelemetrySchema, DescribesEveryRecordTypeAndEachFieldFully) {
     EXPECT_EQ((*record)["fields"][0]["name"], "type");
     EXPECT_EQ((*record)["fields"][0]["values"], json::array({type}));
   }
-  EXPECT_EQ(schema()["records"].size(), 6u);
+  EXPECT_EQ(schema()["records"].size(), 7u);
 }
 
 TEST(TelemetrySchema, ArmFieldsAreTheSelectableSampleFieldsInOrder) {
@@ -95,11 +95,12 @@ TEST(TelemetrySchema, ArmFieldsAreTheSelectableSampleFieldsInOrder) {
     std::vector<std::string> names;
     for (const json& field : (*doc)["fields"]) names.push_back(field["name"]);
     std::vector<std::string> expected;
-    for (uint32_t bit = 1; bit & kEverySampleField; bit <<= 1) {
+    for (uint32_t bit = 1; bit & kArmSampleFields; bit <<= 1) {
       expected.emplace_back(sample_field_name(bit));
     }
     EXPECT_EQ(names, expected);
   }
+  ASSERT_NE(field_doc((*sample)["fields"], "state"), nullptr);
 }
 
 TEST(TelemetrySchema, DocumentsEveryFieldTheEncodersWrite) {
@@ -109,11 +110,29 @@ TEST(TelemetrySchema, DocumentsEveryFieldTheEncodersWrite) {
   WindowRecord window;
   std::vector<std::string> lines(1);
   encode_sample(sample, 0, kEverySampleField, &lines.back());
+  for (SafetyState state : {SafetyState::kDisabled, SafetyState::kEnabled, SafetyState::kStopping,
+                            SafetyState::kFault, SafetyState::kHoming}) {
+    Sample with_state;
+    with_state.state = state;
+    lines.emplace_back();
+    encode_sample(with_state, 3, kEverySampleField, &lines.back(), /*recorder=*/true);
+  }
   lines.emplace_back();
   encode_window(window, &lines.back());
+  for (int code = 1; code < static_cast<int>(FaultCode::kCount); ++code) {
+    FaultRecord fault;
+    fault.code = static_cast<FaultCode>(code);
+    fault.source = static_cast<FaultSource>(code % (static_cast<int>(FaultSource::kLoop) + 1));
+    fault.arm = code % 3 - 1;
+    fault.reaction = static_cast<Reaction>(code % 3);
+    fault.value = code % 2 == 0 ? std::numeric_limits<double>::quiet_NaN() : 1.5;
+    lines.emplace_back();
+    encode_fault(fault, &lines.back());
+  }
   for (EventKind kind : {EventKind::kEnable, EventKind::kFeedForward, EventKind::kCalibration, EventKind::kMark,
                          EventKind::kMode, EventKind::kLevel, EventKind::kParam, EventKind::kTrialStart,
-                         EventKind::kTrialEnd, EventKind::kProtocol}) {
+                         EventKind::kTrialEnd, EventKind::kProtocol, EventKind::kClear,
+                         EventKind::kSafeStop, EventKind::kEnableRefused}) {
     EventRecord event;
     event.kind = kind;
     lines.emplace_back();
@@ -125,6 +144,13 @@ TEST(TelemetrySchema, DocumentsEveryFieldTheEncodersWrite) {
     event.kind = EventKind::kProtocol;
     event.value = static_cast<double>(state);
     event.trial.load_kg = std::numeric_limits<double>::quiet_NaN();
+    lines.emplace_back();
+    encode_event(event, &lines.back());
+  }
+  for (HomeState state : {HomeState::kStart, HomeState::kDone, HomeState::kFailed}) {
+    EventRecord event;
+    event.kind = EventKind::kHome;
+    event.value = static_cast<double>(state);
     lines.emplace_back();
     encode_event(event, &lines.back());
   }
@@ -147,6 +173,9 @@ TEST(TelemetrySchema, DocumentsEveryFieldTheEncodersWrite) {
   RecordingHeader header;
   header.fields = kEverySampleField;
   header.calibration = {{"theta_offset_deg", 1.5}};
+  lines.push_back(encode_header(header));
+  header.recorder_before_s = 2;
+  header.recorder_after_s = 2;
   lines.push_back(encode_header(header));
   for (const std::string& line : lines) {
     SCOPED_TRACE(line);

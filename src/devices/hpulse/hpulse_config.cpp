@@ -94,6 +94,7 @@ HpulseParamIndices register_hpulse_params(HpulseConfig* config, ParamTable* tabl
   indices.algo_end = static_cast<int>(table->bindings().size());
   table->add("spindle.range_mm", "mm", kFixed, &config->spring.range_mm, owner);
   table->add("spindle.mm_per_level", "mm", kFixed, &config->mm_per_level, owner);
+  table->add("spindle.home_settle_s", "s", kFixed, &config->home_settle_s, owner);
   table->add("spring.peak_torque_min_Nm", "N·m", kLive, &config->spring.peak_torque_min_Nm, owner);
   table->add("spring.peak_torque_max_Nm", "N·m", kLive, &config->spring.peak_torque_max_Nm, owner);
   table->add("spring.box_weight_torque_Nm", "N·m", kLive, &config->box_weight_torque_Nm, owner);

@@ -20,6 +20,9 @@ struct HpulseConfig {
   double loop_rate_Hz = 0;          ///< control loop rate, Hz (`loop.rate_Hz`)
   AdaptiveConfig algo;              ///< the algorithm's constants (`algo.*`)
   double mm_per_level = 0;          ///< spindle travel per level, mm (`spindle.mm_per_level`)
+  /// Homing: the switch closed and the reading still for this long zeroes it, s
+  /// (`spindle.home_settle_s`).
+  double home_settle_s = 0;
   /// `spindle.range_mm`, `spring.peak_torque_min_Nm`, `spring.peak_torque_max_Nm`,
   /// table `spring.shape`.
   SpringConfig spring;

@@ -1,5 +1,7 @@
 #include "src/devices/hpulse/hpulse_device.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "src/model/spring_torque.hpp"
@@ -13,6 +15,8 @@ Status HpulseDevice::configure(const Profile& profile, ParamTable* params) {
   indices_ = register_hpulse_params(&config_, params, kDeviceOwner);
   decimation_ = static_cast<uint64_t>(config_.decimation());
   mode_ = Mode::kOff;
+  enabled_ = false;
+  homing_ = false;
   const int level = config_.levels().clamp(static_cast<int>(config_.algo.level_min));
   for (ArmState& state : arm_) {
     state = ArmState{};
@@ -35,16 +39,47 @@ ActuatorCommand HpulseDevice::update(const SensorFrame& in, uint64_t tick, doubl
     const size_t i = static_cast<size_t>(index(arm));
     ArmState& state = arm_[i];
     const ArmSensors& sensors = in.arm[i];
-    state.reading_valid = sensors.valid;
-    if (sensors.valid) {
-      state.theta_deg = sensors.theta_deg;
-      state.spring_mm = sensors.spindle_mm;
+    const bool spindle_ok = sensors.spindle_sensor_ok && std::isfinite(sensors.spindle_mm);
+    state.reading_valid = sensors.valid && spindle_ok;
+    if (sensors.valid) state.theta_deg = sensors.theta_deg;
+    if (sensors.valid && spindle_ok) state.spring_mm = sensors.spindle_mm;
+    if (!spindle_ok) {
+      state.homed = false;
+      state.seeking_home = false;
     }
+    if (state.seeking_home) update_homing(state, sensors);
     if (sample_now) sample_algorithm(arm, tick, records);
     command.arm[i] = actuation(state);
   }
+  if (homing_) {
+    bool seeking = false;
+    for (const ArmState& state : arm_) seeking = seeking || state.seeking_home;
+    homing_ = seeking;
+  }
   return command;
 }
+
+void HpulseDevice::update_homing(ArmState& state, const ArmSensors& sensors) noexcept {
+  if (!sensors.home_switch || sensors.spindle_mm != state.settle_mm) {
+    state.settle_mm = sensors.spindle_mm;
+    state.settle_ticks = 0;
+    return;
+  }
+  const double settle_ticks = std::max(1.0, std::round(config_.home_settle_s * config_.loop_rate_Hz));
+  if (++state.settle_ticks < static_cast<uint64_t>(settle_ticks)) return;
+  state.spring_mm = 0;
+  state.homed = true;
+  state.seeking_home = false;
+  state.set_zero = true;
+}
+
+void HpulseDevice::position_lost(Arm arm) noexcept {
+  ArmState& state = arm_[static_cast<size_t>(index(arm))];
+  state.homed = false;
+  state.seeking_home = false;
+}
+
+bool HpulseDevice::homing_required(Arm arm) const noexcept { return !arm_[static_cast<size_t>(index(arm))].homed; }
 
 void HpulseDevice::sample_algorithm(Arm arm, uint64_t tick, RecordSink& records) noexcept {
   ArmState& state = arm_[static_cast<size_t>(index(arm))];
@@ -64,15 +99,41 @@ void HpulseDevice::sample_algorithm(Arm arm, uint64_t tick, RecordSink& records)
   if (mode_ == Mode::kAdaptive) state.level_cmd = result.level;
 }
 
-ArmActuation HpulseDevice::actuation(const ArmState& state) const noexcept {
-  if (mode_ == Mode::kOff) return {state.spring_mm, false};
-  return {config_.levels().position_mm(state.level_cmd), true};
+ArmActuation HpulseDevice::actuation(ArmState& state) const noexcept {
+  ArmActuation out;
+  out.spindle_target_mm = state.spring_mm;
+  if (state.set_zero) {
+    out.spindle_set_zero = true;  // once, where the switch closed: the spindle stops there
+    state.set_zero = false;
+    return out;
+  }
+  if (state.seeking_home) {
+    // Past the home end: the servo runs onto the switch at its speed limit.
+    out.spindle_target_mm = state.spring_mm - config_.spring.range_mm;
+    out.spindle_enabled = true;
+    return out;
+  }
+  if (!enabled_ || mode_ == Mode::kOff || !state.homed) return out;
+  out.spindle_target_mm = config_.levels().position_mm(state.level_cmd);
+  out.spindle_enabled = true;
+  return out;
 }
 
 void HpulseDevice::apply(const LoopCommand& command) noexcept {
   switch (command.kind) {
     case CommandKind::kSetMode:
       mode_ = command.mode;
+      break;
+    case CommandKind::kEnable:
+      enabled_ = command.flag && !homing_;
+      break;
+    case CommandKind::kHome:
+      if (enabled_) break;
+      for (ArmState& state : arm_) {
+        state.seeking_home = true;
+        state.settle_ticks = 0;
+      }
+      homing_ = true;
       break;
     case CommandKind::kSetLevel: {
       if (mode_ != Mode::kFixed) break;
@@ -101,7 +162,7 @@ void HpulseDevice::fill(Sample* sample) const noexcept {
     out.theta_deg = state.theta_deg;
     out.theta_dot_dps = state.theta_dot_dps;
     out.level_cmd = state.level_cmd;
-    out.level = state.reading_valid ? levels.nearest(state.spring_mm) : -1;
+    out.level = state.reading_valid && state.homed ? levels.nearest(state.spring_mm) : -1;
     out.spring_mm = state.spring_mm;
     out.tau_Nm = spring_torque_Nm(config_.spring, state.theta_deg, state.spring_mm);
   }

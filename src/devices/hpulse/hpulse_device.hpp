@@ -20,6 +20,15 @@
 /// A reading flagged invalid leaves the last valid angle and spindle position in
 /// place (the algorithm keeps sampling the held angle) and reports the level as −1
 /// (unknown) until a valid reading arrives.
+///
+/// Enable: the spindles move only while enabled (kEnable) and in fixed or adaptive
+/// mode; disabled after configure. Position: when the position sensor gives no
+/// reading, or the supervisor reports the position uncertain (position_lost), that
+/// arm requires homing: its level reads −1 and its spindle does not move in fixed or
+/// adaptive mode until `home` (kHome, accepted while disabled) has driven it onto its
+/// home end, where — its switch closed and the reading still for
+/// `spindle.home_settle_s` — the drive's encoder is set to 0 (spindle_set_zero). A homing run drives both arms and ends when
+/// each found its switch, or its sensor failed meanwhile (it then stays required).
 #include <array>
 #include <cstdint>
 
@@ -71,7 +80,10 @@ class HpulseDevice final : public Device {
 
   const HpulseConfig& config() const noexcept { return config_; }
   Mode mode() const noexcept { return mode_; }
-  bool enabled() const noexcept override { return mode_ != Mode::kOff; }
+  bool enabled() const noexcept override { return enabled_; }
+  bool homing() const noexcept override { return homing_; }
+  void position_lost(Arm arm) noexcept override;
+  bool homing_required(Arm arm) const noexcept override;
 
  private:
   struct ArmState {
@@ -82,15 +94,23 @@ class HpulseDevice final : public Device {
     double spring_mm = 0;      ///< latest valid measured spindle position, mm
     bool reading_valid = false;
     int level_cmd = 0;
+    bool homed = true;         ///< false: position unknown until `home`
+    bool set_zero = false;     ///< the home switch was reached: zero the encoder now
+    double settle_mm = 0;      ///< homing: the reading while settling on the switch, mm
+    uint64_t settle_ticks = 0; ///< homing: ticks the reading has stayed at settle_mm
+    bool seeking_home = false; ///< this arm moves toward its home switch
   };
 
   void sample_algorithm(Arm arm, uint64_t tick, RecordSink& records) noexcept;
-  ArmActuation actuation(const ArmState& state) const noexcept;
+  ArmActuation actuation(ArmState& state) const noexcept;
+  void update_homing(ArmState& state, const ArmSensors& sensors) noexcept;
 
   HpulseConfig config_;
   HpulseParamIndices indices_;
   uint64_t decimation_ = 1;
   Mode mode_ = Mode::kOff;
+  bool enabled_ = false;
+  bool homing_ = false;
   std::array<ArmState, kArmCount> arm_;
 };
 

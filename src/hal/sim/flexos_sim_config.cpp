@@ -56,6 +56,8 @@ Status validate_flexos_sim_config(const FlexosSimConfig& config) {
   if (Status s = validate_imu_sim_config(config.imu); !s) return s;
   if (Status s = must_not_be_negative("subject.transition_s", config.transition_s); !s) return s;
   if (Status s = must_be_positive("subject.accel_step_s", config.accel_step_s); !s) return s;
+  if (Status s = must_be_positive("drive.torque_constant_Nm_per_A", config.torque_constant_Nm_per_A); !s) return s;
+  if (Status s = must_be_positive("safety.encoder_range_rad", config.encoder_range_rad); !s) return s;
   if (!(config.angle_min_deg < config.angle_max_deg))
     return Status::Error("subject.angle_min_deg: must be below subject.angle_max_deg (" +
                          number_text(config.angle_min_deg) + " >= " + number_text(config.angle_max_deg) + ")");
@@ -72,6 +74,9 @@ Result<FlexosSimConfig> flexos_sim_config_from_profile(const Profile& profile) {
     return s;
   if (Status s = profile.read("sea.motor_inertia_kg_m2", "kg·m^2", &config.plant.motor_inertia_kg_m2); !s)
     return s;
+  if (Status s = profile.read("drive.torque_constant_Nm_per_A", "N·m/A", &config.torque_constant_Nm_per_A); !s)
+    return s;
+  if (Status s = profile.read("safety.encoder_range_rad", "rad", &config.encoder_range_rad); !s) return s;
   Result<EffortParams> effort = EffortParams::from_profile(profile);
   if (!effort.ok()) return effort.status();
   config.effort = effort.value();

@@ -7,9 +7,10 @@
 /// `drive.coulomb_friction_Nm`, `drive.friction_smoothing_rad_per_s`,
 /// `drive.encoder_resolution_rad`, `imu.*`, `subject.transition_s`,
 /// `subject.angle_min_deg`, `subject.angle_max_deg`. It also reads `loop.rate_Hz`,
-/// `sea.stiffness_Nm_per_rad` and `sea.motor_inertia_kg_m2`, which the device binds
-/// (a key is bound once per ParamTable): none of the three is live, so the copies
-/// stay right. For the subject's effort it needs `arm.*`, `subject.mass_kg` and
+/// `sea.stiffness_Nm_per_rad`, `sea.motor_inertia_kg_m2` and
+/// `drive.torque_constant_Nm_per_A`, which the device binds, and
+/// `safety.encoder_range_rad`, which the safety supervisor binds (a key is bound once
+/// per ParamTable): none of them is live, so the copies stay right. For the subject's effort it needs `arm.*`, `subject.mass_kg` and
 /// `subject.height_m`, which the device binds (live): FlexosSimHal follows the
 /// device's bindings (binding them itself when configured alone; effort_params.hpp).
 #include "src/config/param_table.hpp"
@@ -34,6 +35,12 @@ struct FlexosSimConfig {
   /// subject's shoulder acceleration for the effort, s (`subject.accel_step_s`).
   double accel_step_s = 0;
   EffortParams effort;               ///< `arm.*`, `subject.mass_kg`, `subject.height_m` (read)
+  /// KT of the drive: its measured current is the applied torque / KT, N·m/A
+  /// (`drive.torque_constant_Nm_per_A`, read).
+  double torque_constant_Nm_per_A = 0;
+  /// One turn of the motor encoder's raw reading (the `encoder_wrap` fault's roll-over
+  /// step), rad (`safety.encoder_range_rad`, read).
+  double encoder_range_rad = 0;
 
   /// The back IMU's and an arm IMU's constants. Real-time safe.
   ImuSimConfig trunk_imu() const noexcept;
@@ -47,10 +54,10 @@ struct FlexosSimConfig {
 void register_flexos_sim_params(FlexosSimConfig* config, ParamTable* table, int owner);
 
 /// validate_sea_plant_config, validate_imu_sim_config, a non-negative transition,
-/// angle_min < angle_max, a positive accel step; the message starts with the offending key. Not real-time.
+/// angle_min < angle_max, a positive accel step, KT and encoder range; the message starts with the offending key. Not real-time.
 Status validate_flexos_sim_config(const FlexosSimConfig& config);
 
-/// Reads (bound keys with refuse_unknown = false, the three shared keys, the effort's) and
+/// Reads (bound keys with refuse_unknown = false, the five shared keys, the effort's) and
 /// validates; messages start with the profile's source. Not real-time.
 Result<FlexosSimConfig> flexos_sim_config_from_profile(const Profile& profile);
 

@@ -1,6 +1,8 @@
 #include "src/hal/sim/flexos_sim_hal.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -12,6 +14,10 @@ namespace exo {
 namespace {
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+/// value + offset, leaving the value's bits alone when there is no offset.
+double offset_by(double value, double offset) noexcept { return offset == 0 ? value : value + offset; }
 
 }  // namespace
 
@@ -29,6 +35,12 @@ Status FlexosSimHal::configure(const Profile& profile, ParamTable* params) {
   frame_fresh_ = false;
   worn_ = true;
   frame_ = SensorFrame{};
+  faults_.configure("flexos", config_.loop_rate_Hz);
+  back_imu_output_t_s_ = 0;
+  arm_imu_output_t_s_.fill(0.0);
+  drive_setpoint_Nm_.fill(0.0);
+  applied_Nm_.fill(0.0);
+  drive_current_A_.fill(0.0);
   push_config();
   for (ShoulderEffort& effort : effort_) effort.invalidate();
   trunk_.reset(0.0);
@@ -91,47 +103,95 @@ double FlexosSimHal::effort_Nm(size_t i, double t_s, double shoulder_deg) noexce
   return effort_[i].effort_Nm(config_.effort.arm, config_.effort.subject, state);
 }
 
+void FlexosSimHal::imu_reading(SimFaultTarget target, const ImuSim& imu, double output_t_s, double* angle_deg,
+                               double* rate_dps, double* rx_t_s) const noexcept {
+  if (fault_active(SimFaultClass::kImuStale, target)) return;  // no new reading: values and rx time held
+  *rx_t_s = output_t_s;
+  if (fault_active(SimFaultClass::kImuFrozen, target)) return;  // the values repeat
+  if (fault_active(SimFaultClass::kImuNan, target)) {
+    *angle_deg = *rate_dps = kNan;
+    return;
+  }
+  *angle_deg = offset_by(imu.angle_deg(), faults_.total_magnitude(SimFaultClass::kImuJump, target, tick_));
+  *rate_dps = fault_active(SimFaultClass::kImuSaturation, target) ? config_.imu.rate_range_dps : imu.rate_dps();
+}
+
 void FlexosSimHal::read(SensorFrame* frame) noexcept {
   if (!frame_fresh_) {
+    faults_.advance(tick_, [](const SimFaultInjection&) noexcept {});
+    busy_wait_wall_s(faults_.take_hang_s(tick_));
     if (follower_.refresh())
       for (ShoulderEffort& effort : effort_) effort.invalidate();
     const double t_s = time_s();
     frame_.t_s = t_s;
     const Motion trunk = trunk_motion(t_s);
-    back_imu_.step(t_s, trunk.angle_deg, trunk.rate_dps);
-    frame_.trunk_deg = back_imu_.angle_deg();
-    frame_.trunk_rate_dps = back_imu_.rate_dps();
+    if (back_imu_.step(t_s, trunk.angle_deg, trunk.rate_dps)) back_imu_output_t_s_ = t_s;
+    imu_reading(SimFaultTarget::kTrunk, back_imu_, back_imu_output_t_s_, &frame_.trunk_deg, &frame_.trunk_rate_dps,
+                &frame_.trunk_rx_t_s);
     for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
+      const auto target = static_cast<SimFaultTarget>(i);
       const Motion arm = arm_motion(i, t_s);
-      arm_imu_[i].step(t_s, arm.angle_deg, arm.rate_dps);
+      if (arm_imu_[i].step(t_s, arm.angle_deg, arm.rate_dps)) arm_imu_output_t_s_[i] = t_s;
       ArmSensors& sensors = frame_.arm[i];
-      sensors.imu_q_deg = arm_imu_[i].angle_deg();
-      sensors.imu_rate_dps = arm_imu_[i].rate_dps();
-      sensors.motor_rad = plant_[i].motor_encoder_rad();
-      sensors.deflection_rad = plant_[i].deflection_encoder_rad();
+      imu_reading(target, arm_imu_[i], arm_imu_output_t_s_[i], &sensors.imu_q_deg, &sensors.imu_rate_dps,
+                  &sensors.angle_rx_t_s);
+      sensors.motor_rad =
+          offset_by(plant_[i].motor_encoder_rad(),
+                    faults_.total_magnitude(SimFaultClass::kEncoderWrap, target, tick_) * config_.encoder_range_rad);
+      if (!fault_active(SimFaultClass::kSeaStuck, target)) sensors.deflection_rad = plant_[i].deflection_encoder_rad();
+      if (!fault_active(SimFaultClass::kDriveTimeout, target)) {
+        drive_current_A_[i] = applied_Nm_[i] / config_.torque_constant_Nm_per_A;
+        sensors.drive_rx_t_s = t_s;
+      }
+      sensors.current_A =
+          offset_by(drive_current_A_[i], faults_.total_magnitude(SimFaultClass::kOvercurrent, target, tick_));
       sensors.valid = true;
       frame_.effort_Nm[i] = effort_Nm(i, t_s, arm.angle_deg);
       frame_.load_kg[i] = subject_[i].load_kg(t_s);
     }
+    frame_.missed_cycles = faults_.missed_cycles(tick_);
+    frame_.emergency_stopped = emergency_stop_.load(std::memory_order_acquire);
     frame_fresh_ = true;
   }
   *frame = frame_;
 }
 
 void FlexosSimHal::write(const ActuatorCommand& command) noexcept {
+  faults_.advance(tick_, [](const SimFaultInjection&) noexcept {});
+  const bool emergency = emergency_stop_.load(std::memory_order_acquire);
   const double t_s = time_s();
   for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
     const Motion arm = arm_motion(i, t_s);
     const LinkMotion link{arm.angle_deg * kRadPerDeg, arm.rate_dps * kRadPerDeg, arm.accel_dps2 * kRadPerDeg};
     const ArmActuation& actuation = command.arm[i];
-    plant_[i].step(actuation.motor_enabled ? actuation.motor_torque_Nm : 0.0, link, dt_s_);
+    // A drive that stopped answering keeps its last setpoint; the STO line still acts.
+    if (!fault_active(SimFaultClass::kDriveTimeout, static_cast<SimFaultTarget>(i)))
+      drive_setpoint_Nm_[i] = emergency ? 0.0 : actuation.motor_torque_Nm;
+    const double torque_Nm = actuation.motor_enabled && !emergency ? drive_setpoint_Nm_[i] : 0.0;
+    plant_[i].step(torque_Nm, link, dt_s_);
+    applied_Nm_[i] = std::isfinite(torque_Nm) ? torque_Nm : 0.0;
   }
   ++tick_;
   frame_fresh_ = false;
 }
 
+void FlexosSimHal::tamper(ActuatorCommand* command) noexcept {
+  for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
+    const auto target = static_cast<SimFaultTarget>(i);
+    double& torque_Nm = command->arm[i].motor_torque_Nm;
+    if (const SimFaultInjection* gain = faults_.find(SimFaultClass::kGainX10, target, tick_); gain != nullptr)
+      torque_Nm *= gain->spec.magnitude;
+    if (fault_active(SimFaultClass::kSignFlip, target)) torque_Nm = -torque_Nm;
+    if (fault_active(SimFaultClass::kCmdNan, target)) torque_Nm = kNan;
+  }
+}
+
 void FlexosSimHal::apply(const LoopCommand& command) noexcept {
   const double t_s = time_s();
+  if (command.kind == CommandKind::kSimFault) {
+    faults_.apply(command, tick_);
+    return;
+  }
   if (command.kind == CommandKind::kSimWorn) {
     worn_ = command.flag;
     return;

@@ -20,6 +20,27 @@
 /// `subject.accel_step_s`, the elbow and load of the subject's trajectory, and τ_exo =
 /// the SEA's true joint torque τj at the start of the tick; and the load each arm
 /// carries.
+///
+/// Diagnostics in each frame: angle_rx_t_s (trunk_rx_t_s) = the tick at which the arm
+/// (back) IMU's present output came out; current_A = the torque the plant applied in
+/// the last period / KT (`drive.torque_constant_Nm_per_A`; 0 with the motor off);
+/// drive_rx_t_s = t (the drive answers every tick); no missed cycles;
+/// emergency_stopped = the emergency flag. While the flag is set write() applies
+/// 0 N·m (motor off) whatever the command says.
+///
+/// Injected faults (kSimFault, sim_fault_injector.hpp), per targeted arm (the IMU
+/// classes also on the back IMU: trunk_deg, trunk_rate_dps, trunk_rx_t_s): imu_nan
+/// (imu_q_deg, imu_rate_dps NaN), imu_frozen (the values held, the rx time advancing
+/// at the IMU's rate), imu_jump (imu_q_deg + magnitude), imu_stale (values and rx time
+/// held), imu_saturation (imu_rate_dps = +imu.rate_range_dps), encoder_wrap
+/// (motor_rad + magnitude · `safety.encoder_range_rad` during the fault: a roll-over
+/// and back), sea_stuck (deflection_rad held), overcurrent (current_A + magnitude),
+/// cmd_nan, gain_x10, sign_flip (tamper(): the command's motor_torque_Nm NaN, times
+/// the magnitude, negated), drive_timeout (current_A and drive_rx_t_s held; the
+/// plant keeps the last torque the drive received before it and ignores new ones,
+/// but motor_enabled false, the STO line, or the emergency flag still cut it to
+/// 0 N·m); device-wide: overrun_burst, loop_hang, clock_step as in the H-PULSE
+/// simulator. The IMU noise draws the same numbers with or without faults.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -30,6 +51,7 @@
 #include "src/hal/sim/flexos_sim_config.hpp"
 #include "src/hal/sim/imu_sim.hpp"
 #include "src/hal/sim/sea_plant.hpp"
+#include "src/hal/sim/sim_fault_injector.hpp"
 #include "src/hal/sim/subject_sim.hpp"
 
 namespace exo {
@@ -62,8 +84,9 @@ class FlexosSimHal final : public Hal {
   /// simulator), a kSimTrace whose trace has a trunk_deg column also driving the
   /// trunk; kSimTrunk (a = trunk inclination, deg, blended like the arms);
   /// kSimWorn (flag) says whether the subject wears the exoskeleton (the SEA torque
-  /// enters the effort only then); kSimNoise turns the three IMUs' noise on or off.
-  /// Other kinds are ignored. Real-time safe.
+  /// enters the effort only then); kSimNoise turns the three IMUs' noise on or off;
+  /// kSimFault adds or removes injections (sim_fault_injector.hpp; H-PULSE classes
+  /// are refused). Other kinds are ignored. Real-time safe.
   void apply(const LoopCommand& command) noexcept override;
   /// Hands the live constants to the models; no state changes. Real-time safe.
   void param_changed(int param_index) noexcept override;
@@ -72,6 +95,10 @@ class FlexosSimHal final : public Hal {
   void emergency_stop() noexcept override { emergency_stop_.store(true, std::memory_order_release); }
   /// Real-time safe.
   void release_emergency_stop() noexcept override { emergency_stop_.store(false, std::memory_order_release); }
+  /// Applies the injected cmd_nan, gain_x10 (the first acting on the arm) and
+  /// sign_flip acting at the present tick to the targeted arms' motor_torque_Nm;
+  /// leaves the command alone without them. Real-time safe.
+  void tamper(ActuatorCommand* command) noexcept override;
 
   uint64_t tick() const noexcept { return tick_; }
   double time_s() const noexcept { return static_cast<double>(tick_) * dt_s_; }
@@ -81,6 +108,12 @@ class FlexosSimHal final : public Hal {
   double true_trunk_deg() const noexcept;
   /// An arm's simulated SEA. Real-time safe.
   const SeaPlant& plant(Arm arm) const noexcept { return plant_[static_cast<size_t>(index(arm))]; }
+  /// The motor torque an arm's plant applied in the last period, N·m. Real-time safe.
+  double applied_torque_Nm(Arm arm) const noexcept { return applied_Nm_[static_cast<size_t>(index(arm))]; }
+  /// The injections (read-only: tests, the soak campaign). Real-time safe.
+  const SimFaultInjector& faults() const noexcept { return faults_; }
+  /// Injections acting at the present tick. Real-time safe.
+  int active_fault_count() const noexcept { return faults_.active_count(tick_); }
 
  private:
   /// Angle (deg), rate (deg/s) and acceleration (deg/s²) at t_s from q(t), q(t + dt),
@@ -94,6 +127,12 @@ class FlexosSimHal final : public Hal {
   double arm_angle_deg(size_t i, double t_s) const noexcept;
   void push_config() noexcept;
   double effort_Nm(size_t i, double t_s, double shoulder_deg) noexcept;
+  bool fault_active(SimFaultClass cls, SimFaultTarget target) const noexcept {
+    return faults_.active(cls, target, tick_);
+  }
+  /// One IMU's angle, rate and rx time in the frame, with its injected faults.
+  void imu_reading(SimFaultTarget target, const ImuSim& imu, double output_t_s, double* angle_deg,
+                   double* rate_dps, double* rx_t_s) const noexcept;
 
   uint64_t seed_;
   FlexosSimConfig config_;
@@ -110,6 +149,12 @@ class FlexosSimHal final : public Hal {
   std::array<SeaPlant, kArmCount> plant_{};
   std::array<ImuSim, kArmCount> arm_imu_{};
   ImuSim back_imu_;
+  double back_imu_output_t_s_ = 0;                    ///< when the back IMU's present output came out, s
+  std::array<double, kArmCount> arm_imu_output_t_s_{};  ///< the same for the arm IMUs, s
+  std::array<double, kArmCount> drive_setpoint_Nm_{};   ///< the torque each drive last received, N·m
+  std::array<double, kArmCount> applied_Nm_{};          ///< the torque each plant applied last period, N·m
+  std::array<double, kArmCount> drive_current_A_{};     ///< each drive's last reported current (no fault added), A
+  SimFaultInjector faults_;
 };
 
 }  // namespace exo

@@ -40,6 +40,8 @@ Status validate_sim_config(const SimConfig& config) {
            must_be_positive("spindle.accel_mm_per_s2", spindle.accel_mm_per_s2),
            must_be_positive("spindle.position_gain_1_per_s", spindle.position_gain_1_per_s),
            must_be_positive("spindle.encoder_resolution_mm", spindle.encoder_resolution_mm),
+           must_be_positive("spindle.quick_stop_mm_per_s2", spindle.quick_stop_mm_per_s2),
+           must_be_positive("spindle.switch_band_mm", spindle.switch_band_mm),
            must_not_be_negative("sensor.angle_noise_deg", config.angle_noise_deg),
            must_be_positive("sensor.angle_resolution_deg", config.angle_resolution_deg),
            must_not_be_negative("subject.transition_s", config.transition_s),

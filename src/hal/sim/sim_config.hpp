@@ -4,7 +4,8 @@
 ///
 /// Keys the simulator binds (owner kHalOwner): `spindle.speed_mm_per_s`,
 /// `spindle.accel_mm_per_s2`, `spindle.position_gain_1_per_s`,
-/// `spindle.encoder_resolution_mm`, `sensor.*`, `subject.*`. It also reads
+/// `spindle.encoder_resolution_mm`, `spindle.quick_stop_mm_per_s2`,
+/// `spindle.switch_band_mm`, `sensor.*`, `subject.*`. It also reads
 /// `loop.rate_Hz` and `spindle.range_mm`, which the device binds (a key is bound once
 /// per ParamTable): both are not live, so the simulator's copies stay right.
 ///
@@ -45,11 +46,11 @@ struct SimConfig {
 };
 
 /// Registers the simulator's own keys with targets inside *config (live: the spindle
-/// dynamics, `sensor.*`, `subject.transition_s`; not live: `subject.angle_min_deg`,
+/// dynamics and switches, `sensor.*`, `subject.transition_s`; not live: `subject.angle_min_deg`,
 /// `subject.angle_max_deg`). Not real-time.
 void register_sim_params(SimConfig* config, ParamTable* table, int owner);
 
-/// Positive rates and resolutions, gain · speed ≤ accel (no overshoot), gain · dt ≤ 1,
+/// Positive rates, resolutions, quick-stop deceleration and switch band, gain · speed ≤ accel (no overshoot), gain · dt ≤ 1,
 /// angle_min < angle_max, a positive accel step, a spring shape of at least two points
 /// (x and y of equal length); the message starts with the offending key. Not real-time.
 Status validate_sim_config(const SimConfig& config);

@@ -202,5 +202,109 @@ TEST(FlexosSimHal, RegistersItsKeysAsTheBackendsAndRefusesBadValues) {
       << status.message();
 }
 
+ActuatorCommand motors(double torque_Nm, bool enabled) {
+  ActuatorCommand command;
+  for (ArmActuation& arm : command.arm) {
+    arm.motor_torque_Nm = torque_Nm;
+    arm.motor_enabled = enabled;
+  }
+  return command;
+}
+
+TEST(FlexosSimHal, TheCurrentIsTheAppliedTorqueOverKtAndZeroWithTheMotorOff) {
+  const double kt = shipped_flexos_profile().value("drive.torque_constant_Nm_per_A");
+  const struct {
+    const char* name;
+    ActuatorCommand command;
+    double expected_A;
+  } cases[] = {
+      {"2 N·m", motors(2.0, true), 2.0 / kt},
+      {"-3.5 N·m", motors(-3.5, true), -3.5 / kt},
+      {"motor off", motors(2.0, false), 0.0},
+      {"NaN (the plant applies 0)", motors(NAN, true), 0.0},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    Rig rig;
+    SensorFrame frame;
+    rig.hal.read(&frame);
+    EXPECT_EQ(frame.arm[0].current_A, 0.0) << "nothing applied yet";
+    rig.hal.write(c.command);
+    rig.hal.read(&frame);
+    for (const ArmSensors& arm : frame.arm) EXPECT_EQ(arm.current_A, c.expected_A);
+  }
+}
+
+TEST(FlexosSimHal, TheDriveAnswersEveryTickAndEachImuWhenItDeliversASample) {
+  Rig rig;
+  const double dt_s = 1.0 / 1000;  // loop.rate_Hz
+  for (int tick = 0; tick < 500; ++tick) {
+    SensorFrame frame;
+    rig.hal.read(&frame);
+    const double sample_t_s = static_cast<double>(tick - tick % 10) * dt_s;  // 100 Hz IMUs
+    for (const ArmSensors& arm : frame.arm) {
+      ASSERT_EQ(arm.drive_rx_t_s, frame.t_s) << "tick " << tick;
+      ASSERT_EQ(arm.angle_rx_t_s, sample_t_s) << "tick " << tick;
+    }
+    ASSERT_EQ(frame.trunk_rx_t_s, sample_t_s) << "tick " << tick;
+    ASSERT_EQ(frame.missed_cycles, 0u);
+    ASSERT_FALSE(frame.emergency_stopped);
+    rig.hal.write(motors(1.0, true));
+  }
+}
+
+TEST(FlexosSimHal, AnEmergencyStopCutsTheTorqueWhateverTheCommandUntilReleased) {
+  Rig rig;
+  rig.run(1000, motors(3.0, true));
+  ASSERT_EQ(rig.hal.applied_torque_Nm(Arm::kLeft), 3.0);
+  rig.hal.emergency_stop();
+  SensorFrame frame;
+  for (int tick = 0; tick < 2000; ++tick) {
+    rig.hal.read(&frame);
+    ASSERT_TRUE(frame.emergency_stopped);
+    rig.hal.write(motors(3.0, true));
+    for (Arm arm : kArms) ASSERT_EQ(rig.hal.applied_torque_Nm(arm), 0.0) << "tick " << tick;
+  }
+  EXPECT_LT(std::fabs(rig.hal.plant(Arm::kLeft).joint_torque_Nm()), 0.2) << "the SEA unloaded";
+  rig.hal.read(&frame);
+  EXPECT_EQ(frame.arm[0].current_A, 0.0);
+  rig.hal.release_emergency_stop();
+  rig.hal.write(motors(3.0, true));
+  rig.hal.read(&frame);
+  EXPECT_FALSE(frame.emergency_stopped);
+  EXPECT_EQ(rig.hal.applied_torque_Nm(Arm::kLeft), 3.0);
+}
+
+TEST(FlexosSimHal, TamperLeavesTheCommandAloneWithoutInjections) {
+  Rig rig;
+  ActuatorCommand command = motors(2.5, true);
+  command.arm[1].motor_torque_Nm = -1.0;
+  const ActuatorCommand original = command;
+  for (int tick = 0; tick < 100; ++tick) {
+    SensorFrame frame;
+    rig.hal.read(&frame);
+    rig.hal.tamper(&command);
+    ASSERT_EQ(std::memcmp(&command, &original, sizeof command), 0) << "tick " << tick;
+    rig.hal.write(command);
+  }
+}
+
+TEST(FlexosSimHal, CheckProfileRefusesAMissingOrNonPositiveKtOrEncoderRange) {
+  for (const char* key : {"drive.torque_constant_Nm_per_A", "safety.encoder_range_rad"}) {
+    SCOPED_TRACE(key);
+    Profile missing = shipped_flexos_profile();
+    missing.params.erase(key);
+    Status status = FlexosSimHal::check_profile(missing);
+    ASSERT_FALSE(status.ok());
+    EXPECT_NE(status.message().find(std::string("params.") + key + ": missing"), std::string::npos)
+        << status.message();
+    Profile zero = shipped_flexos_profile();
+    zero.params.at(key).value = 0;
+    status = FlexosSimHal::check_profile(zero);
+    ASSERT_FALSE(status.ok());
+    EXPECT_NE(status.message().find(std::string(key) + ": must be positive"), std::string::npos) << status.message();
+  }
+}
+
 }  // namespace
 }  // namespace exo

@@ -327,5 +327,99 @@ TEST(SimHal, FailedConfigureRegistersNothing) {
   EXPECT_TRUE(params.bindings().empty());
 }
 
+TEST(SimHal, EveryFrameCarriesAFreshAngleTheSpindleSwitchesAndNoMissedCycles) {
+  const Profile profile = shipped_hpulse_profile();
+  const double band_mm = profile.value("spindle.switch_band_mm");
+  const double range_mm = profile.value("spindle.range_mm");
+  auto rig = configured(5, profile);
+  rig->hal->apply(sine(65.0, 45.0, 1.5));
+  int home_closed = 0, end_closed = 0;
+  SensorFrame frame;
+  for (int tick = 0; tick < 40000; ++tick) {
+    const double true_mm = rig->hal->true_spindle_mm(Arm::kLeft);
+    rig->hal->read(&frame);
+    ASSERT_EQ(frame.arm[0].angle_rx_t_s, frame.t_s) << "tick " << tick;
+    ASSERT_EQ(frame.arm[1].angle_rx_t_s, frame.t_s) << "tick " << tick;
+    ASSERT_TRUE(frame.arm[0].spindle_sensor_ok && frame.arm[1].spindle_sensor_ok) << "tick " << tick;
+    ASSERT_EQ(frame.arm[0].home_switch, true_mm <= band_mm) << "tick " << tick;
+    ASSERT_EQ(frame.arm[0].end_switch, true_mm >= range_mm - band_mm) << "tick " << tick;
+    ASSERT_EQ(frame.missed_cycles, 0u) << "tick " << tick;
+    ASSERT_FALSE(frame.emergency_stopped) << "tick " << tick;
+    home_closed += frame.arm[0].home_switch ? 1 : 0;
+    end_closed += frame.arm[0].end_switch ? 1 : 0;
+    rig->hal->write(spindles_to(range_mm));
+  }
+  EXPECT_GT(home_closed, 0);
+  EXPECT_GT(end_closed, 0);
+  EXPECT_LT(home_closed + end_closed, 40000);
+}
+
+TEST(SimHal, AnEmergencyStopQuickStopsTheSpindlesWhateverTheCommandUntilReleased) {
+  auto rig = configured(5);
+  SensorFrame frame;
+  for (int tick = 0; tick < 2000; ++tick) rig->hal->write(spindles_to(8.0));
+  ASSERT_NEAR(rig->hal->true_spindle_mm_per_s(Arm::kLeft), 0.4, 1e-12);
+  rig->hal->emergency_stop();
+  for (int tick = 0; tick < 1000; ++tick) {
+    SCOPED_TRACE("tick " + std::to_string(tick));
+    rig->hal->read(&frame);
+    EXPECT_TRUE(frame.emergency_stopped);
+    const double before_mm = rig->hal->true_spindle_mm(Arm::kLeft);
+    rig->hal->write(spindles_to(8.0));
+    if (tick >= 50) {  // at rest within 50 ms, and held
+      for (Arm arm : kArms) EXPECT_EQ(rig->hal->true_spindle_mm_per_s(arm), 0.0);
+      EXPECT_EQ(rig->hal->true_spindle_mm(Arm::kLeft), before_mm);
+    }
+  }
+  rig->hal->release_emergency_stop();
+  rig->hal->read(&frame);
+  EXPECT_FALSE(frame.emergency_stopped);
+  for (int tick = 0; tick < 100; ++tick) rig->hal->write(spindles_to(8.0));
+  EXPECT_GT(rig->hal->true_spindle_mm_per_s(Arm::kLeft), 0.0);
+}
+
+TEST(SimHal, AQuickStopCommandBringsTheSpindleToRestWithin50MsAndHoldsItWhateverTheTarget) {
+  for (const bool enabled : {true, false}) {
+    SCOPED_TRACE(enabled ? "enabled" : "disabled");
+    auto rig = configured(5);
+    for (int tick = 0; tick < 2000; ++tick) rig->hal->write(spindles_to(8.0));
+    ASSERT_GT(rig->hal->true_spindle_mm_per_s(Arm::kLeft), 0.39);
+    ActuatorCommand command = spindles_to(8.0, enabled);
+    command.arm[index(Arm::kLeft)].spindle_quick_stop = true;
+    for (int tick = 0; tick < 50; ++tick) rig->hal->write(command);
+    EXPECT_EQ(rig->hal->true_spindle_mm_per_s(Arm::kLeft), 0.0);
+    EXPECT_GT(rig->hal->true_spindle_mm_per_s(Arm::kRight), enabled ? 0.39 : -1.0);
+    const double held_mm = rig->hal->true_spindle_mm(Arm::kLeft);
+    for (int tick = 0; tick < 2000; ++tick) rig->hal->write(command);
+    EXPECT_EQ(rig->hal->true_spindle_mm(Arm::kLeft), held_mm);
+  }
+}
+
+TEST(SimHal, TamperLeavesTheCommandAlone) {
+  auto rig = configured(5);
+  rig->hal->apply(sine(65.0, 45.0, 1.5));
+  ActuatorCommand command = spindles_to(3.5);
+  command.arm[1].motor_torque_Nm = 1.25;
+  const ActuatorCommand original = command;
+  for (int tick = 0; tick < 100; ++tick) {
+    SensorFrame frame;
+    rig->hal->read(&frame);
+    rig->hal->tamper(&command);
+    ASSERT_EQ(std::memcmp(&command, &original, sizeof command), 0) << "tick " << tick;
+    rig->hal->write(command);
+  }
+}
+
+TEST(SimHal, CheckProfileRefusesANonPositiveQuickStopOrSwitchBand) {
+  for (const char* key : {"spindle.quick_stop_mm_per_s2", "spindle.switch_band_mm"}) {
+    SCOPED_TRACE(key);
+    Profile profile = shipped_hpulse_profile();
+    profile.params.at(key).value = 0;
+    const Status status = SimHal::check_profile(profile);
+    ASSERT_FALSE(status.ok());
+    EXPECT_NE(status.message().find(std::string(key) + ": must be positive"), std::string::npos) << status.message();
+  }
+}
+
 }  // namespace
 }  // namespace exo

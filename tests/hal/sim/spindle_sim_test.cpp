@@ -144,5 +144,75 @@ TEST(SpindleSim, EncoderReadsThePositionInWholeQuanta) {
   EXPECT_NE(spindle.sim.encoder_mm(), spindle.sim.position_mm());
 }
 
+TEST(SpindleSim, AQuickStopDeceleratesAtTheQuickStopRateToRestAndHolds) {
+  Spindle spindle = shipped_spindle();
+  for (int n = 0; n < 2000; ++n) spindle.sim.step(12.0, true, spindle.dt_s);
+  ASSERT_NEAR(spindle.sim.velocity_mm_per_s(), 0.4, 1e-12);
+  const double decel_per_step = 100.0 * spindle.dt_s;  // spindle.quick_stop_mm_per_s2 · dt
+  double previous = spindle.sim.velocity_mm_per_s();
+  int steps_to_rest = 0;
+  while (spindle.sim.velocity_mm_per_s() > 0) {
+    spindle.sim.quick_stop(spindle.dt_s);
+    EXPECT_NEAR(previous - spindle.sim.velocity_mm_per_s(), std::min(decel_per_step, previous), 1e-12);
+    previous = spindle.sim.velocity_mm_per_s();
+    ASSERT_LT(++steps_to_rest, 1000);
+  }
+  EXPECT_NEAR(steps_to_rest, 4, 1);  // 0.4 mm/s at 100 mm/s^2, 1 ms steps
+  const double held_mm = spindle.sim.position_mm();
+  for (int n = 0; n < 1000; ++n) spindle.sim.quick_stop(spindle.dt_s);
+  EXPECT_EQ(spindle.sim.position_mm(), held_mm);
+  EXPECT_EQ(spindle.sim.velocity_mm_per_s(), 0.0);
+}
+
+TEST(SpindleSim, AStallKeepsThePositionAndStopsTheVelocity) {
+  Spindle spindle = shipped_spindle();
+  for (int n = 0; n < 1000; ++n) spindle.sim.step(12.0, true, spindle.dt_s);
+  const double stalled_mm = spindle.sim.position_mm();
+  ASSERT_GT(spindle.sim.velocity_mm_per_s(), 0.0);
+  spindle.sim.stall();
+  EXPECT_EQ(spindle.sim.position_mm(), stalled_mm);
+  EXPECT_EQ(spindle.sim.velocity_mm_per_s(), 0.0);
+}
+
+TEST(SpindleSim, ABlockCannotBePassedFromTheSideTheSpindleIsOnAndLeavesTheOtherWayFree) {
+  const struct {
+    double start_mm, block_mm, toward_mm, away_mm;
+  } cases[] = {{0.0, 3.0, 12.0, 1.0}, {10.0, 6.0, 0.0, 11.0}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(std::to_string(c.start_mm) + " mm, block at " + std::to_string(c.block_mm) + " mm");
+    Spindle spindle = shipped_spindle();
+    spindle.sim.reset(c.start_mm);
+    spindle.sim.set_block(c.block_mm);
+    for (int n = 0; n < 30000; ++n) {
+      spindle.sim.step(c.toward_mm, true, spindle.dt_s);
+      ASSERT_LE((spindle.sim.position_mm() - c.block_mm) * (c.toward_mm - c.block_mm), 0.0) << "step " << n;
+    }
+    EXPECT_EQ(spindle.sim.position_mm(), c.block_mm);
+    EXPECT_EQ(spindle.sim.velocity_mm_per_s(), 0.0);
+    EXPECT_TRUE(spindle.sim.end_switch());
+    for (int n = 0; n < 40000; ++n) spindle.sim.step(c.away_mm, true, spindle.dt_s);
+    EXPECT_NEAR(spindle.sim.position_mm(), c.away_mm, 1e-3);
+    EXPECT_FALSE(spindle.sim.end_switch());
+    spindle.sim.set_block(NAN);
+    for (int n = 0; n < 40000; ++n) spindle.sim.step(c.toward_mm, true, spindle.dt_s);
+    EXPECT_NEAR(spindle.sim.position_mm(), c.toward_mm, 1e-3) << "the block is gone";
+  }
+}
+
+TEST(SpindleSim, TheSwitchesCloseWithinTheBandOfEachEnd) {
+  const struct {
+    double position_mm;
+    bool home, end;
+  } cases[] = {{0.0, true, false},  {0.05, true, false}, {0.051, false, false}, {6.0, false, false},
+               {11.949, false, false}, {11.951, false, true}, {12.0, false, true}};  // band 0.05 mm, range 12 mm
+  for (const auto& c : cases) {
+    SCOPED_TRACE(std::to_string(c.position_mm) + " mm");
+    Spindle spindle = shipped_spindle();
+    spindle.sim.reset(c.position_mm);
+    EXPECT_EQ(spindle.sim.home_switch(), c.home);
+    EXPECT_EQ(spindle.sim.end_switch(), c.end);
+  }
+}
+
 }  // namespace
 }  // namespace exo
