@@ -3,6 +3,7 @@
 #   scripts/test.sh            the suite, then the runtime tests under ThreadSanitizer
 #   scripts/test.sh --asan     the suite built with AddressSanitizer + UBSan
 #   scripts/test.sh --quick    the suite only (no sanitizer build)
+#   scripts/test.sh --tsan     the runtime tests under ThreadSanitizer only
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mode=${1:-all}
@@ -16,10 +17,13 @@ case "$mode" in
   --quick)
     "$root/scripts/build.sh" "$root/build"
     run_ctest "$root/build" ;;
+  --tsan)
+    EXO_TARGET=test_runtime "$root/scripts/build.sh" "$root/build-tsan" -DEXO_TSAN=ON -DEXO_BENCH=OFF
+    TSAN_OPTIONS=halt_on_error=1 run_ctest "$root/build-tsan" -L tsan ;;
   all)
     "$root/scripts/build.sh" "$root/build"
     run_ctest "$root/build"
     EXO_TARGET=test_runtime "$root/scripts/build.sh" "$root/build-tsan" -DEXO_TSAN=ON -DEXO_BENCH=OFF
     TSAN_OPTIONS=halt_on_error=1 run_ctest "$root/build-tsan" -L tsan ;;
-  *) echo "usage: scripts/test.sh [--quick|--asan]" >&2; exit 64 ;;
+  *) echo "usage: scripts/test.sh [--quick|--asan|--tsan]" >&2; exit 64 ;;
 esac
