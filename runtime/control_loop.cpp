@@ -83,7 +83,7 @@ void ControlLoop::join() {
 
 void ControlLoop::request_safe_stop(bool ramp) noexcept {
   safe_stop_request_.store(ramp ? 1 : 2, std::memory_order_release);
-  if (sim_clock_) sim_clock_->set_horizon(clock_->completed() + safe_stop_ticks() + 2);
+  if (sim_clock_) sim_clock_->set_horizon(clock_->completed() + safe_stop_ticks() + kSafeStopTailTicks);
 }
 
 uint64_t ControlLoop::safe_stop_ticks() const noexcept {
@@ -336,7 +336,10 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
   if (const int request = safe_stop_request_.exchange(0, std::memory_order_acq_rel); request != 0)
     safe_stop(request == 1, tick);
   hal_.read(&frame_);
-  if (supervised_) supervisor_.check_inputs(&frame_, tick, clock_->overruns());
+  // A simulated plant sees every tick however late the loop runs (kCatchUp): there the
+  // clock's overruns are no missed control periods, and only the backend's missed bus
+  // cycles (the simulator's overrun_burst fault) count.
+  if (supervised_) supervisor_.check_inputs(&frame_, tick, hal_.is_simulated() ? 0 : clock_->overruns());
   RingSink sink(*this);
   ActuatorCommand actuation = device_.update(frame_, tick, dt_s_, sink);
   hal_.tamper(&actuation);

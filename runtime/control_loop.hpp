@@ -96,6 +96,9 @@ class ControlLoop {
   void request_safe_stop(bool ramp) noexcept;
   /// Ticks a safe stop with ramp takes (SS1 ramp; 1 without a supervisor).
   uint64_t safe_stop_ticks() const noexcept;
+  /// Ticks the loop keeps running after a requested safe stop's ramp, so that the
+  /// streams show the torque off before the loop stops.
+  static constexpr uint64_t kSafeStopTailTicks = 10;
   /// The watchdog's cuts since start (0 without a supervisor). Thread-safe.
   uint64_t watchdog_trips() const noexcept { return watchdog_ ? watchdog_->trips() : 0; }
   /// Wall time the watchdog saw the loop stuck before its latest cut, ns. Thread-safe.

@@ -184,7 +184,7 @@ bool safe_stop(ControlLoop& loop, const sigset_t& set) {
   const auto ramp = std::chrono::duration<double>(static_cast<double>(ramp_ticks) / loop.rate_Hz());
   const auto deadline = std::chrono::steady_clock::now() + ramp + kSafeStopMargin;
   const timespec poll{0, std::chrono::nanoseconds(kSafeStopPoll).count()};
-  while (loop.running() && loop.completed() < requested_at + ramp_ticks + 2 &&
+  while (loop.running() && loop.completed() < requested_at + ramp_ticks + ControlLoop::kSafeStopTailTicks &&
          std::chrono::steady_clock::now() < deadline) {
     if (sigtimedwait(&set, nullptr, &poll) > 0) {
       loop.request_safe_stop(false);

@@ -2,6 +2,8 @@
 // recording cut short by a signal. A failed stream stops and is reported; the session
 // goes on; every recording parses as NDJSON.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <signal.h>
 
 #include <chrono>
@@ -127,6 +129,91 @@ TEST(SinksE2e, SigintOrSigtermMidRecordingClosesTheFileWithItsEndRecord) {
     EXPECT_EQ(of_type(records, "end").size(), 1u);
     EXPECT_NE(read_file(dir / "stderr.txt").find(std::string("exoctl: ") + c.said), std::string::npos);
   }
+}
+
+
+/// A Flexos session assisting at 90 deg, recorded at 1 kHz; returns once the recording
+/// holds a few seconds of assistance.
+pid_t assisting_flexos(const ScratchDir& dir) {
+  const pid_t pid = spawn_exoctl(
+      dir, {"--device", "flexos", "--no-rt", "-c",
+            "calibrate imu --seconds 1; enable; mode fixed; level 6; sim hold 90; "
+            "telemetry start --rate 1000 --to file:rec.ndjson; wait 60"});
+  wait_for_bytes(dir / "rec.ndjson", 2 * 1024 * 1024);
+  return pid;
+}
+
+/// The safe_stop events of a recording and the left arm's motor torque after the first.
+struct SafeStop {
+  std::vector<json> events;
+  std::vector<double> torque_after_Nm;  ///< one per sample from the first event's time on
+  std::vector<bool> enabled_after;
+  double torque_before_Nm = 0;
+};
+
+SafeStop safe_stop_of(const std::vector<json>& records) {
+  SafeStop stop;
+  for (const json& r : records)
+    if (r["type"] == "event" && r["event"] == "safe_stop") stop.events.push_back(r);
+  if (stop.events.empty()) return stop;
+  const double t0 = stop.events.front()["t"];
+  for (const json& r : records) {
+    if (r["type"] != "sample") continue;
+    if (r["t"].get<double>() < t0) {
+      stop.torque_before_Nm = r["left"]["tau_m_Nm"];
+      continue;
+    }
+    stop.torque_after_Nm.push_back(r["left"]["tau_m_Nm"]);
+    stop.enabled_after.push_back(r["left"]["enabled"]);
+  }
+  return stop;
+}
+
+TEST(SinksE2e, SigintRampsTheTorqueToZeroWithin250MsBeforeTheLoopStops) {
+  ScratchDir dir;
+  const pid_t pid = assisting_flexos(dir);
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exoctl(pid), 130);
+  const std::vector<json> records = complete_lines(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back()["type"], "end");
+  const SafeStop stop = safe_stop_of(records);
+  ASSERT_EQ(stop.events.size(), 1u);
+  EXPECT_EQ(stop.events.front()["ramp"], true);
+  EXPECT_GT(std::fabs(stop.torque_before_Nm), 1.0);
+  ASSERT_GT(stop.torque_after_Nm.size(), 205u) << "the loop ran the ramp (200 ms) before it stopped";
+  EXPECT_GT(std::fabs(stop.torque_after_Nm[100]), 0.0) << "a ramp, not a cut";
+  for (size_t i = 201; i < stop.torque_after_Nm.size(); ++i) {
+    ASSERT_EQ(stop.torque_after_Nm[i], 0.0) << i;
+    ASSERT_FALSE(stop.enabled_after[i]) << i;
+  }
+  EXPECT_NE(read_file(dir / "stderr.txt").find("safe stop"), std::string::npos);
+}
+
+TEST(SinksE2e, ASecondSigintSkipsTheRampAndCutsTheTorqueAtOnce) {
+  ScratchDir dir;
+  const pid_t pid = assisting_flexos(dir);
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exoctl(pid), 130);
+  const std::vector<json> records = complete_lines(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.back()["type"], "end");
+  const SafeStop stop = safe_stop_of(records);
+  ASSERT_EQ(stop.events.size(), 2u);
+  EXPECT_EQ(stop.events[0]["ramp"], true);
+  EXPECT_EQ(stop.events[1]["ramp"], false);
+  // From the second event's tick on: no torque.
+  const double t1 = stop.events[1]["t"];
+  for (const json& r : records) {
+    if (r["type"] != "sample" || r["t"].get<double>() < t1) continue;
+    ASSERT_EQ(r["left"]["tau_m_Nm"].get<double>(), 0.0) << r.dump();
+    ASSERT_FALSE(r["left"]["enabled"].get<bool>());
+  }
+  EXPECT_NE(read_file(dir / "stderr.txt").find("torque off at once"), std::string::npos);
 }
 
 }  // namespace
