@@ -201,6 +201,8 @@ TEST(SafetyClosedLoop, AFaultLatchesUntilClearAndAssistanceNeedsAFreshEnable) {
   bool refused = false;
   for (const EventRecord& event : rig.events()) refused = refused || event.kind == EventKind::kEnableRefused;
   EXPECT_TRUE(refused);
+  // Faults, refusals and clears on the loop thread allocate nothing.
+  EXPECT_EQ(rig.status().loop_allocations, 0);
 }
 
 TEST(SafetyClosedLoop, EstopCutsTheTorqueInTheSameCycleFromEveryState) {

@@ -73,15 +73,9 @@ TEST(ControlLoopSafety, TheWatchdogCutsAHungLoopAndTheLoopLatchesWatchdog) {
   EXPECT_EQ(s.faults.front().code, FaultCode::kWatchdog);
   EXPECT_EQ(s.loop->watchdog_trips(), 1u);
   EXPECT_GT(s.loop->watchdog_detect_ns(), 0);
-  // The loop catches up the ticks it missed (overruns, so overrun_burst latches too);
-  // clear once it is back on time.
-  const uint64_t overruns = s.loop->status().overruns;
-  EXPECT_GT(overruns, 0u);
-  s.drain_until([&] {
-    const uint64_t before = s.loop->status().overruns;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    return s.loop->status().overruns == before;
-  });
+  // The loop then catches up the ticks it missed: overruns of the clock, which on a
+  // simulated plant are no fault (it sees every tick), so one clear is enough.
+  EXPECT_GT(s.loop->status().overruns, 0u);
   LoopCommand clear;
   clear.kind = CommandKind::kClear;
   s.send(clear);
