@@ -465,5 +465,23 @@ TEST(HpulseDevice, PositionLostFromTheSupervisorRequiresHomingAndHomeIsRefusedWh
   EXPECT_FALSE(rig->device.homing_required(Arm::kRight));
 }
 
+TEST(HpulseDevice, ADisableEndsAHomingRunAndTheArmStaysRequired) {
+  auto rig = configured();
+  rig->device.position_lost(Arm::kLeft);
+  rig->device.apply(enable_command(false));
+  rig->device.apply(home_command());
+  rig->run(5, frame(90.0, 90.0, 3.0));
+  EXPECT_TRUE(rig->device.homing());
+  rig->device.apply(enable_command(false));  // e.g. a fault latched meanwhile
+  EXPECT_FALSE(rig->device.homing());
+  EXPECT_TRUE(rig->device.homing_required(Arm::kLeft));
+  const ActuatorCommand after = rig->run(60, at_home_switch(3.0));
+  for (const ArmActuation& arm : after.arm) {
+    EXPECT_FALSE(arm.spindle_enabled);
+    EXPECT_FALSE(arm.spindle_set_zero);
+  }
+  EXPECT_TRUE(rig->device.homing_required(Arm::kLeft));
+}
+
 }  // namespace
 }  // namespace exo

@@ -126,6 +126,12 @@ void HpulseDevice::apply(const LoopCommand& command) noexcept {
       break;
     case CommandKind::kEnable:
       enabled_ = command.flag && !homing_;
+      if (!command.flag) {
+        // A disable (the operator's, or the loop's after a fault) ends a homing run:
+        // the arms not homed yet stay required.
+        homing_ = false;
+        for (ArmState& state : arm_) state.seeking_home = false;
+      }
       break;
     case CommandKind::kHome:
       if (enabled_) break;

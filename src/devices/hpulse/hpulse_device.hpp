@@ -28,7 +28,8 @@
 /// adaptive mode until `home` (kHome, accepted while disabled) has driven it onto its
 /// home end, where — its switch closed and the reading still for
 /// `spindle.home_settle_s` — the drive's encoder is set to 0 (spindle_set_zero). A homing run drives both arms and ends when
-/// each found its switch, or its sensor failed meanwhile (it then stays required).
+/// each found its switch, or its sensor failed meanwhile, or at a disable (the
+/// operator's, or the loop's when a fault latches): the arms not homed stay required.
 #include <array>
 #include <cstdint>
 
