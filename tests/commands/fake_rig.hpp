@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "runtime/control_loop.hpp"
 #include "src/config/param_table.hpp"
 #include "src/config/profile.hpp"
 #include "src/devices/device.hpp"
@@ -53,6 +54,18 @@ class ArrivalLog {
 
 // Stores through a volatile pointer, so the fake's allocations cannot be optimised away.
 inline char* volatile g_fake_allocation = nullptr;
+
+/// A --fast loop at 1 kHz that asks for no real-time privileges (the tests' default).
+inline LoopOptions fast_test_loop(size_t command_capacity = 64, size_t ring_capacity = 4096) {
+  LoopOptions options;
+  options.rate_Hz = 1000;
+  options.simulated_clock = true;
+  options.command_capacity = command_capacity;
+  options.ring_capacity = ring_capacity;
+  options.want_fifo = false;
+  options.want_mlock = false;
+  return options;
+}
 
 class FakeDevice final : public Device {
  public:

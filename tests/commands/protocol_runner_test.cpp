@@ -25,17 +25,6 @@ namespace {
 
 using nlohmann::json;
 
-LoopOptions fast_options() {
-  LoopOptions options;
-  options.rate_Hz = 1000;
-  options.simulated_clock = true;
-  options.command_capacity = 256;
-  options.ring_capacity = 1 << 14;
-  options.want_fifo = false;
-  options.want_mlock = false;
-  return options;
-}
-
 Profile fake_profile() {
   Profile profile;
   profile.device = "fake";
@@ -59,7 +48,7 @@ using exo::test::CaptureSink;
 class ProtocolRun : public ::testing::Test {
  protected:
   ProtocolRun()
-      : loop(rig.device, rig.hal, rig.params, fast_options()),
+      : loop(rig.device, rig.hal, rig.params, fast_test_loop(256, 1 << 14)),
         writer(loop.ring(), loop.dropped(), 1000),
         context(loop, writer, rig.params, fake_profile(), &accept_any_profile, 1) {
     register_builtin_commands(&registry, "fake");

@@ -23,17 +23,6 @@
 namespace exo {
 namespace {
 
-LoopOptions fast_loop() {
-  LoopOptions options;
-  options.rate_Hz = 1000;
-  options.simulated_clock = true;
-  options.command_capacity = 64;
-  options.ring_capacity = 4096;
-  options.want_fifo = false;
-  options.want_mlock = false;
-  return options;
-}
-
 /// A shipped profile ("hpulse" or "flexos").
 Profile shipped_profile(const std::string& device) {
   const Result<Profile> profile = load_profile(std::string(EXO_SOURCE_DIR) + "/profiles/" + device + ".json");
@@ -59,7 +48,7 @@ class CoutCapture {
 /// device's built-in commands.
 struct Console {
   explicit Console(const std::string& device)
-      : loop(rig.device, rig.hal, rig.params, fast_loop()),
+      : loop(rig.device, rig.hal, rig.params, fast_test_loop()),
         writer(loop.ring(), loop.dropped(), 1000),
         context(loop, writer, rig.params, shipped_profile(device), &accept_any_profile, 7) {
     register_builtin_commands(&registry, device);
@@ -437,7 +426,7 @@ std::unique_ptr<SimulatedRig> simulated_rig(const std::string& device) {
 }
 
 LoopOptions supervised_loop(const SimulatedRig& rig) {
-  LoopOptions options = fast_loop();
+  LoopOptions options = fast_test_loop();
   options.safety = rig.runtime.safety;
   return options;
 }

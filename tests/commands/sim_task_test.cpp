@@ -18,17 +18,6 @@
 namespace exo {
 namespace {
 
-LoopOptions fast_loop() {
-  LoopOptions options;
-  options.rate_Hz = 1000;
-  options.simulated_clock = true;
-  options.command_capacity = 64;
-  options.ring_capacity = 4096;
-  options.want_fifo = false;
-  options.want_mlock = false;
-  return options;
-}
-
 /// The shipped Flexos profile: the subject's anthropometry and the arm model.
 Profile flexos_profile() {
   const Result<Profile> profile = load_profile(std::string(EXO_SOURCE_DIR) + "/profiles/flexos.json");
@@ -50,7 +39,7 @@ Status accept_any_profile(const Profile&) { return Status::Ok(); }
 /// A fake rig under a console context with the task library, and the sim command.
 struct Console {
   Console()
-      : loop(rig.device, rig.hal, rig.params, fast_loop()),
+      : loop(rig.device, rig.hal, rig.params, fast_test_loop()),
         writer(loop.ring(), loop.dropped(), 1000),
         context(loop, writer, rig.params, flexos_profile(), &accept_any_profile, 7) {
     context.tasks = &shipped_tasks();
