@@ -100,6 +100,10 @@ void print_text(Context& c, const LoopStatus& s) {
                 "timing   overruns %" PRIu64 "   late commands %" PRIu64 "   wake-up p50 %.1f us  p99 %.1f us  max %.1f us\n",
                 s.overruns, s.late_commands, s.wake_p50_ns / 1e3, s.wake_p99_ns / 1e3, s.wake_max_ns / 1e3);
   out << line;
+  std::snprintf(line, sizeof line,
+                "commands applied %" PRIu64 "   queued-to-applied p50 %" PRIu64 "  p99.9 %" PRIu64 "  max %" PRIu64 " ticks\n",
+                s.commands_applied, s.command_latency_p50_ticks, s.command_latency_p999_ticks, s.command_latency_max_ticks);
+  out << line;
   std::snprintf(line, sizeof line, "hygiene  loop allocations %s   loop minor faults %ld (after warm-up)\n",
                 s.loop_allocations < 0 ? "not counted in this build" : std::to_string(s.loop_allocations).c_str(),
                 s.loop_minor_faults);
@@ -196,9 +200,14 @@ void print_json(Context& c, const LoopStatus& s) {
   text += ",\"sched_fifo\":" + std::string(grant.sched_fifo ? "true" : "false");
   text += ",\"mlockall\":" + std::string(grant.mlockall ? "true" : "false");
   text += ",\"timer_slack_1ns\":" + std::string(grant.timer_slack_1ns ? "true" : "false");
+  text += ",\"cpu\":" + (grant.cpu < 0 ? std::string("null") : std::to_string(grant.cpu));
   text += ",\"overruns\":" + std::to_string(s.overruns);
   text += ",\"late_commands\":" + std::to_string(s.late_commands);
   text += ",\"ring_drops\":" + std::to_string(s.records_dropped);
+  text += ",\"commands_applied\":" + std::to_string(s.commands_applied);
+  text += ",\"command_latency_ticks\":{\"p50\":" + std::to_string(s.command_latency_p50_ticks) +
+          ",\"p999\":" + std::to_string(s.command_latency_p999_ticks) +
+          ",\"max\":" + std::to_string(s.command_latency_max_ticks) + "}";
   text += ",\"loop_allocations\":" + (s.loop_allocations < 0 ? std::string("null") : std::to_string(s.loop_allocations));
   text += ",\"loop_minor_faults\":" + std::to_string(s.loop_minor_faults);
   text += ",\"wake_p50_us\":";

@@ -90,7 +90,11 @@ uint64_t ControlLoop::safe_stop_ticks() const noexcept {
   return supervised_ ? supervisor_.config().ticks(supervisor_.config().ss1_ramp_s) : 1;
 }
 
-bool ControlLoop::enqueue(const LoopCommand& command) noexcept { return commands_.try_push(command); }
+bool ControlLoop::enqueue(const LoopCommand& command) noexcept {
+  LoopCommand stamped = command;
+  stamped.enqueued_tick = completed();
+  return commands_.try_push(stamped);
+}
 
 void ControlLoop::set_horizon(uint64_t tick) noexcept {
   if (sim_clock_) sim_clock_->set_horizon(tick);
@@ -110,6 +114,9 @@ LoopStatus ControlLoop::status() const noexcept {
     status.wake_p99_ns = latency.percentile(99.0);
     status.wake_max_ns = latency.max_ns();
   }
+  status.command_latency_p50_ticks = command_latency_.percentile(50.0);
+  status.command_latency_p999_ticks = command_latency_.percentile(99.9);
+  status.command_latency_max_ticks = command_latency_.max();
   return status;
 }
 
@@ -329,6 +336,7 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
     if (command->apply_tick > tick) break;
     if (command->apply_tick < tick) ++status_.late_commands;
     ++status_.commands_applied;
+    command_latency_.record(tick > command->enqueued_tick ? tick - command->enqueued_tick : 0);
     apply(*command, tick, stop);
     commands_.pop();
     if (*stop) return;
@@ -378,8 +386,9 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
 }
 
 void ControlLoop::run() noexcept {
-  grant_ = setup_realtime_thread(options_.fifo_priority, options_.want_fifo, options_.want_mlock);
+  grant_ = setup_realtime_thread(options_.fifo_priority, options_.want_fifo, options_.want_mlock, options_.cpu);
   grant_ready_.store(true, std::memory_order_release);
+  if (watchdog_ && options_.simulated_clock) watchdog_->watch_cpu_time_of_this_thread();
   alloc_counter_watch_this_thread(true);
   // The counter is process-wide: this loop's count is what it adds from here on.
   const int64_t allocations_at_start = alloc_counter_loop_allocations();

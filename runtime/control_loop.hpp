@@ -35,6 +35,9 @@ struct LoopStatus {
   int64_t loop_allocations = 0;     ///< heap allocations on the loop thread after start (-1: not counted)
   long loop_minor_faults = 0;       ///< minor page faults of the loop thread after warm-up
   int64_t wake_p50_ns = 0, wake_p99_ns = 0, wake_max_ns = 0;  ///< wake-up latency (real time)
+  /// Commands' delay from enqueue() to their application, ticks: the loop's completed
+  /// count when queued against the tick that applied them (0: the tick running then).
+  uint64_t command_latency_p50_ticks = 0, command_latency_p999_ticks = 0, command_latency_max_ticks = 0;
   bool running = false;
   /// The safety supervisor: state, latched faults, homing flags (H-PULSE).
   SafetyStatus safety;
@@ -61,6 +64,7 @@ struct LoopOptions {
   bool want_fifo = true;          ///< try SCHED_FIFO
   int fifo_priority = 80;
   bool want_mlock = true;         ///< try mlockall
+  int cpu = -1;                   ///< pin the loop thread to this CPU (-1: let the kernel choose)
   /// The safety supervisor's thresholds. Without them (tests of the loop mechanics
   /// with fake devices) the device's command goes to the backend unsupervised and no
   /// watchdog runs; the program always gives them.
@@ -83,7 +87,8 @@ class ControlLoop {
   /// Waits until the loop thread has ended (after a kStop command). Not real-time.
   void join();
 
-  /// Console side: queues a command; false when the queue is full.
+  /// Console side: queues a command, stamping its enqueued_tick with completed();
+  /// false when the queue is full.
   bool enqueue(const LoopCommand& command) noexcept;
   /// Ticks whose body has completed (both clocks).
   uint64_t completed() const noexcept;
@@ -116,6 +121,10 @@ class ControlLoop {
   /// The latest published status, with wake-up latency percentiles (console side).
   LoopStatus status() const noexcept;
   const RtGrant& rt_grant() const noexcept { return grant_; }
+  /// Every tick's wake-up latency (real time; nullptr on the simulated clock). Any thread.
+  const LatencyHistogram* wake_latency() const noexcept { return real_clock_ ? &real_clock_->latency() : nullptr; }
+  /// Every applied command's enqueue-to-application delay. Any thread.
+  const TickHistogram& command_latency() const noexcept { return command_latency_; }
   double rate_Hz() const noexcept { return options_.rate_Hz; }
   bool simulated_clock() const noexcept { return options_.simulated_clock; }
 
@@ -150,6 +159,7 @@ class ControlLoop {
   std::thread thread_;
   std::unique_ptr<Watchdog> watchdog_;
   std::atomic<int> safe_stop_request_{0};  ///< 0 none, 1 with ramp, 2 at once
+  TickHistogram command_latency_;          ///< written by the loop thread only
   // Loop-thread state (touched only by the loop thread after start).
   Supervisor supervisor_;
   bool supervised_ = false;

@@ -68,10 +68,26 @@ std::string with_reason(std::string text, const std::string& reason) {
   return reason.empty() ? text : text + " (" + reason + ")";
 }
 
+void pin_to_cpu(int cpu, RtGrant* grant) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (cpu >= CPU_SETSIZE) {
+    grant->cpu_reason = "pinning to CPU " + std::to_string(cpu) + " refused: no such CPU";
+    return;
+  }
+  CPU_SET(cpu, &set);
+  if (sched_setaffinity(0, sizeof set, &set) != 0) {
+    grant->cpu_reason = "pinning to CPU " + std::to_string(cpu) + " refused: " + std::strerror(errno);
+    return;
+  }
+  grant->cpu = cpu;
+}
+
 }  // namespace
 
-RtGrant setup_realtime_thread(int fifo_priority, bool want_fifo, bool want_mlock) {
+RtGrant setup_realtime_thread(int fifo_priority, bool want_fifo, bool want_mlock, int cpu) {
   RtGrant grant;
+  if (cpu >= 0) pin_to_cpu(cpu, &grant);
   set_timer_slack(&grant);
   if (want_fifo) {
     set_fifo(fifo_priority, &grant);
@@ -86,6 +102,7 @@ RtGrant setup_realtime_thread(int fifo_priority, bool want_fifo, bool want_mlock
   append(&grant.detail, grant.slack_reason);
   append(&grant.detail, grant.fifo_reason);
   append(&grant.detail, grant.mlock_reason);
+  append(&grant.detail, grant.cpu_reason);
   return grant;
 }
 
@@ -98,7 +115,10 @@ std::string describe(const RtGrant& grant) {
   const std::string slack = grant.timer_slack_1ns
                                 ? "timer slack 1 ns"
                                 : with_reason("default timer slack", grant.slack_reason);
-  return policy + ", " + memory + ", " + slack;
+  std::string text = policy + ", " + memory + ", " + slack;
+  if (grant.cpu >= 0) text += ", on CPU " + std::to_string(grant.cpu);
+  if (!grant.cpu_reason.empty()) text += " (" + grant.cpu_reason + ")";
+  return text;
 }
 
 }  // namespace exo

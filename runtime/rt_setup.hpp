@@ -18,13 +18,16 @@ struct RtGrant {
   std::string slack_reason;  ///< why timer_slack_1ns is false ("" when it is true)
   std::string fifo_reason;   ///< why sched_fifo is false ("" when it is true)
   std::string mlock_reason;  ///< why mlockall is false ("" when it is true)
+  int cpu = -1;              ///< the one CPU the thread is pinned to (-1: not pinned)
+  std::string cpu_reason;    ///< why a requested pinning failed ("" otherwise)
 };
 
 /// Sets the calling thread's timer slack to 1 ns, and if asked, its policy to
 /// SCHED_FIFO at `fifo_priority` and locks the process's memory
 /// (mlockall(MCL_CURRENT | MCL_FUTURE), which the sanitizers do not support).
+/// With `cpu` >= 0 it also pins the thread to that CPU (sched_setaffinity).
 /// Called on the loop thread before its first tick. Not real-time.
-RtGrant setup_realtime_thread(int fifo_priority, bool want_fifo, bool want_mlock);
+RtGrant setup_realtime_thread(int fifo_priority, bool want_fifo, bool want_mlock, int cpu = -1);
 
 /// One line for `status`, e.g. "SCHED_FIFO 80, mlockall, timer slack 1 ns" or
 /// "SCHED_OTHER (SCHED_FIFO refused: Operation not permitted), no mlockall

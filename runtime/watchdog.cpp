@@ -1,5 +1,6 @@
 #include "runtime/watchdog.hpp"
 
+#include <pthread.h>
 #include <time.h>
 
 #include <chrono>
@@ -11,9 +12,9 @@ namespace {
 /// The watching thread looks this many times per timeout.
 constexpr int64_t kLooksPerTimeout = 5;
 
-int64_t monotonic_ns() {
+int64_t now_ns(clockid_t clock) {
   timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
+  clock_gettime(clock, &now);
   return static_cast<int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
@@ -34,23 +35,32 @@ void Watchdog::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+void Watchdog::watch_cpu_time_of_this_thread() noexcept {
+  clockid_t cpu_clock{};
+  if (pthread_getcpuclockid(pthread_self(), &cpu_clock) == 0) clock_.store(cpu_clock, std::memory_order_release);
+}
+
 void Watchdog::run() noexcept {
   const auto look = std::chrono::nanoseconds(timeout_ns_ / kLooksPerTimeout);
+  clockid_t clock = clock_.load(std::memory_order_acquire);
   uint64_t seen = heartbeat_.load(std::memory_order_relaxed);
-  int64_t seen_at_ns = monotonic_ns();
+  int64_t seen_at_ns = now_ns(clock);
   while (!stop_.load(std::memory_order_acquire)) {
     std::this_thread::sleep_for(look);
-    const int64_t now_ns = monotonic_ns();
     const uint64_t beat = heartbeat_.load(std::memory_order_relaxed);
-    if (beat != seen || idle_.load(std::memory_order_acquire)) {
+    const clockid_t wanted = clock_.load(std::memory_order_acquire);
+    const bool clock_changed = wanted != clock;
+    clock = wanted;
+    const int64_t now = now_ns(clock);
+    if (beat != seen || clock_changed || idle_.load(std::memory_order_acquire)) {
       seen = beat;
-      seen_at_ns = now_ns;
+      seen_at_ns = now;
       continue;
     }
-    if (now_ns - seen_at_ns > timeout_ns_ && !tripped_.load(std::memory_order_acquire)) {
+    if (now - seen_at_ns > timeout_ns_ && !tripped_.load(std::memory_order_acquire)) {
       hal_.emergency_stop();
       tripped_.store(true, std::memory_order_release);
-      last_detect_ns_.store(now_ns - seen_at_ns, std::memory_order_release);
+      last_detect_ns_.store(now - seen_at_ns, std::memory_order_release);
       trips_.fetch_add(1, std::memory_order_acq_rel);
     }
   }

@@ -2,7 +2,9 @@
 /// \file
 /// The loop watchdog: a thread outside the control loop that cuts the torque through
 /// Hal::emergency_stop() when the loop has been busy in one tick for longer than its
-/// timeout (wall time, CLOCK_MONOTONIC). The loop beats the heartbeat at the start
+/// timeout: wall time (CLOCK_MONOTONIC) in real time; on the simulated clock (--fast)
+/// the loop thread's own CPU time (watch_cpu_time_of_this_thread()), since there a
+/// loop descheduled by a loaded machine only runs slower and hangs nothing. The loop beats the heartbeat at the start
 /// of every tick and while it waits for the telemetry writer, and says when it is
 /// idle between ticks (waiting for its period, or in --fast for the console's
 /// horizon), which is not a hang. Once tripped it stays tripped until rearm(): the
@@ -11,6 +13,8 @@
 #include <atomic>
 #include <cstdint>
 #include <thread>
+
+#include <time.h>
 
 #include "src/hal/hal.hpp"
 
@@ -33,12 +37,16 @@ class Watchdog {
   void beat() noexcept { heartbeat_.fetch_add(1, std::memory_order_relaxed); }
   /// Loop side: idle between ticks (true) or busy in one (false). Real-time safe.
   void set_idle(bool idle) noexcept { idle_.store(idle, std::memory_order_release); }
+  /// Loop side, before the first tick: measure the calling thread's CPU time instead
+  /// of wall time. Not real-time (once, at start).
+  void watch_cpu_time_of_this_thread() noexcept;
   /// Loop side: after `clear`, the watchdog may trip again. Real-time safe.
   void rearm() noexcept { tripped_.store(false, std::memory_order_release); }
 
   /// Times it cut the torque since start. Thread-safe.
   uint64_t trips() const noexcept { return trips_.load(std::memory_order_acquire); }
-  /// Wall time from the last heartbeat to the latest cut, ns (0 before any). Thread-safe.
+  /// Time (of the clock it watches) from the last heartbeat to the latest cut, ns (0
+  /// before any). Thread-safe.
   int64_t last_detect_ns() const noexcept { return last_detect_ns_.load(std::memory_order_acquire); }
 
  private:
@@ -48,6 +56,7 @@ class Watchdog {
   int64_t timeout_ns_;
   std::atomic<uint64_t> heartbeat_{0};
   std::atomic<bool> idle_{true};
+  std::atomic<clockid_t> clock_{CLOCK_MONOTONIC};  ///< what "time" is
   std::atomic<bool> tripped_{false};
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> trips_{0};

@@ -50,6 +50,9 @@ enum class CommandKind : uint8_t {
 /// that tick has passed, which the loop counts as late).
 struct LoopCommand {
   uint64_t apply_tick = 0;
+  /// Set by ControlLoop::enqueue(): the loop's completed ticks when the command was
+  /// queued (for the queued-to-applied latency; not part of the command's meaning).
+  uint64_t enqueued_tick = 0;
   CommandKind kind = CommandKind::kSetMode;
   ArmMask arms;
   Mode mode = Mode::kOff;

@@ -217,6 +217,47 @@ TEST(ControlLoop, CountsACommandForAPassedTickAsLateAndAppliesItAtTheNextTick) {
   loop.stop();
 }
 
+TEST(ControlLoop, CommandLatencyCountsTheTicksFromEnqueueToApplication) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  loop.start();
+  run_to(loop, 50);                                      // completed() == 50: tick 50 runs next
+  ASSERT_TRUE(loop.enqueue(mark_at(10, "late")));        // applied at 50: 0 ticks
+  ASSERT_TRUE(loop.enqueue(mark_at(51, "next")));        // 1 tick
+  ASSERT_TRUE(loop.enqueue(mark_at(53, "three")));       // 3 ticks
+  ASSERT_TRUE(loop.enqueue(mark_at(50 + 200, "far")));   // beyond the histogram's buckets
+  run_to(loop, 300);
+
+  const TickHistogram& latency = loop.command_latency();
+  EXPECT_EQ(latency.count(), 4u);
+  EXPECT_EQ(latency.max(), 200u);
+  const LoopStatus status = loop.status();
+  EXPECT_EQ(status.command_latency_p50_ticks, 1u);
+  EXPECT_EQ(status.command_latency_p999_ticks, 200u) << "the overflow bucket reports the maximum";
+  EXPECT_EQ(status.command_latency_max_ticks, 200u);
+  loop.stop();
+}
+
+TEST(ControlLoop, ARealTimeLoopAskedForACpuRunsPinnedToIt) {
+  FakeRig rig;
+  LoopOptions options = real_time_options();
+  options.cpu = 0;
+  ControlLoop loop(rig.device, rig.hal, rig.params, options);
+  loop.start();
+  EXPECT_EQ(loop.rt_grant().cpu, 0);
+  EXPECT_NE(describe(loop.rt_grant()).find("on CPU 0"), std::string::npos);
+  ASSERT_NE(loop.wake_latency(), nullptr);
+  loop.wait_completed(20);
+  EXPECT_GE(loop.wake_latency()->count(), 20u);
+  loop.stop();
+}
+
+TEST(ControlLoop, TheSimulatedClockHasNoWakeUpLatency) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  EXPECT_EQ(loop.wake_latency(), nullptr);
+}
+
 TEST(ControlLoop, StopCommandEndsTheLoopAtItsTickAndPushesAnEndRecord) {
   FakeRig rig;
   ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());

@@ -61,6 +61,48 @@ TEST(LatencyHistogram, EarlyWakeUpsCountInTheFirstBucket) {
   EXPECT_EQ(histogram->percentile(100), 0);
 }
 
+TEST(LatencyHistogram, BucketsCountEachLatencyUnderItsWholeMicrosecondAndOverflowLast) {
+  LatencyHistogram histogram;
+  histogram.record(999);
+  histogram.record(1000);
+  histogram.record(1999);
+  histogram.record(static_cast<int64_t>(LatencyHistogram::kBucketCount) * 1000 + 5);
+  EXPECT_EQ(histogram.bucket(0), 1u);
+  EXPECT_EQ(histogram.bucket(1), 2u);
+  EXPECT_EQ(histogram.bucket(2), 0u);
+  EXPECT_EQ(histogram.bucket(LatencyHistogram::kBucketCount), 1u);
+  EXPECT_EQ(histogram.bucket(LatencyHistogram::kBucketCount + 1), 0u) << "past the overflow bucket: nothing";
+}
+
+TEST(TickHistogram, EmptyHistogramReportsZeros) {
+  const TickHistogram histogram;
+  EXPECT_EQ(histogram.count(), 0u);
+  EXPECT_EQ(histogram.max(), 0u);
+  EXPECT_EQ(histogram.percentile(50), 0u);
+  EXPECT_EQ(histogram.percentile(99.9), 0u);
+}
+
+TEST(TickHistogram, PercentilesGiveTheDelayOfThatRank) {
+  TickHistogram histogram;
+  for (int i = 0; i < 998; ++i) histogram.record(1);
+  histogram.record(2);
+  histogram.record(5);
+  EXPECT_EQ(histogram.count(), 1000u);
+  EXPECT_EQ(histogram.percentile(50), 1u);
+  EXPECT_EQ(histogram.percentile(99.8), 1u);
+  EXPECT_EQ(histogram.percentile(99.9), 2u);
+  EXPECT_EQ(histogram.percentile(100), 5u);
+  EXPECT_EQ(histogram.max(), 5u);
+}
+
+TEST(TickHistogram, DelaysBeyondTheLastBucketOverflowAndReportTheMaximum) {
+  TickHistogram histogram;
+  histogram.record(0);
+  histogram.record(TickHistogram::kBucketCount + 100);
+  EXPECT_EQ(histogram.percentile(50), 0u);
+  EXPECT_EQ(histogram.percentile(100), TickHistogram::kBucketCount + 100);
+}
+
 TEST(LoopStats, IsTriviallyCopyableForTheSnapshot) {
   EXPECT_TRUE(std::is_trivially_copyable_v<LoopStats>);
   const LoopStats stats;

@@ -78,6 +78,32 @@ TEST(RtSetup, PriorityOutsideTheFifoRangeIsRefusedNamingTheRange) {
                 std::to_string(sched_get_priority_max(SCHED_FIFO)));
 }
 
+TEST(RtSetup, PinningPutsTheThreadOnTheOneCpuAskedFor) {
+  RtGrant grant;
+  int cpu_now = -1;
+  int allowed = 0;
+  on_new_thread([&] {
+    grant = setup_realtime_thread(10, false, false, 0);
+    cpu_now = sched_getcpu();
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) allowed = CPU_COUNT(&set);
+  });
+  EXPECT_EQ(grant.cpu, 0);
+  EXPECT_TRUE(grant.cpu_reason.empty());
+  EXPECT_EQ(cpu_now, 0);
+  EXPECT_EQ(allowed, 1);
+}
+
+TEST(RtSetup, PinningToACpuThatDoesNotExistIsRefusedWithTheReason) {
+  RtGrant grant;
+  on_new_thread([&] { grant = setup_realtime_thread(10, false, false, CPU_SETSIZE - 1); });
+  EXPECT_EQ(grant.cpu, -1);
+  EXPECT_EQ(grant.cpu_reason.rfind("pinning to CPU " + std::to_string(CPU_SETSIZE - 1) + " refused: ", 0), 0u)
+      << grant.cpu_reason;
+  EXPECT_NE(grant.detail.find(grant.cpu_reason), std::string::npos);
+}
+
 TEST(RtSetup, MlockallIsEitherGrantedOrRefusedWithTheReason) {
   RtGrant grant;
   on_new_thread([&] { grant = setup_realtime_thread(10, false, true); });
@@ -112,6 +138,12 @@ TEST(RtSetup, DescribeNamesWhatWasGrantedAndWhyTheRestWasNot) {
         "SCHED_FIFO not requested", "mlockall refused: Cannot allocate memory"},
        "SCHED_OTHER (SCHED_FIFO not requested), no mlockall (mlockall refused: Cannot "
        "allocate memory), default timer slack (timer slack 1 ns refused: Invalid argument)"},
+      {"pinned",
+       {true, true, 80, true, "", "", "", "", 1, ""},
+       "SCHED_FIFO 80, mlockall, timer slack 1 ns, on CPU 1"},
+      {"pinning refused",
+       {true, true, 80, true, "", "", "", "", -1, "pinning to CPU 9 refused: Invalid argument"},
+       "SCHED_FIFO 80, mlockall, timer slack 1 ns (pinning to CPU 9 refused: Invalid argument)"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

@@ -54,6 +54,28 @@ TEST(Watchdog, AnIdleLoopIsNotAHang) {
   EXPECT_EQ(hal.emergency_stops.load(), 0);
 }
 
+TEST(Watchdog, OnCpuTimeASleepingLoopIsNotStuckButASpinningOneIs) {
+  // --fast: the loop's own CPU time counts, not the machine's wall time.
+  FakeHal hal;
+  Watchdog watchdog(hal, kTimeout_s);
+  watchdog.start();
+  std::thread loop([&] {
+    watchdog.watch_cpu_time_of_this_thread();
+    watchdog.set_idle(false);
+    watchdog.beat();
+    std::this_thread::sleep_for(kStuck);  // descheduled, as on a loaded machine: no CPU time
+    const int cuts_while_sleeping = hal.emergency_stops.load();
+    EXPECT_EQ(cuts_while_sleeping, 0);
+    const auto end = std::chrono::steady_clock::now() + kStuck;  // busy in one tick
+    while (std::chrono::steady_clock::now() < end) {
+    }
+  });
+  loop.join();
+  watchdog.stop();
+  EXPECT_EQ(hal.emergency_stops.load(), 1);
+  EXPECT_GT(watchdog.last_detect_ns(), static_cast<int64_t>(kTimeout_s * 1e9));
+}
+
 TEST(Watchdog, AfterRearmItCutsAgain) {
   FakeHal hal;
   Watchdog watchdog(hal, kTimeout_s);
