@@ -1,6 +1,7 @@
 // exoctl: the composition root. The one file that sees every layer: it parses the
 // command line (CLI11), builds the device, the hardware backend and the runtime, and
 // runs the console session or an offline tool.
+#include <sched.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -61,6 +62,7 @@ struct Options {
   std::string commands;
   bool keep_going = false;
   bool no_rt = false;
+  int cpu = -1;  ///< pin the loop thread to this CPU (-1: not pinned)
   std::string history;
   bool yes = false;
   std::string record;
@@ -271,6 +273,7 @@ int run_console(const Options& options) {
   // A simulated clock runs flat out: SCHED_FIFO would let it starve the console's core.
   loop_options.want_fifo = !options.no_rt && !options.fast;
   loop_options.want_mlock = !options.no_rt && !options.fast;
+  loop_options.cpu = options.cpu;
   loop_options.safety = rig->runtime.safety;
   ControlLoop loop(device, hal, params, loop_options);
   TelemetryWriter writer(loop.ring(), loop.dropped(), loop_options.rate_Hz);
@@ -370,6 +373,8 @@ int main(int argc, char** argv) {
   app.add_option("-c", options.commands, "run the commands given ('cmd; cmd')");
   app.add_flag("--keep-going", options.keep_going, "in a script or pipe, continue after a failing command");
   app.add_flag("--no-rt", options.no_rt, "do not ask for SCHED_FIFO and mlockall");
+  app.add_option("--cpu", options.cpu, "pin the control-loop thread to CPU N (status says whether it was)")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
   app.add_option("--history", options.history, "history file of the interactive console");
   app.add_flag("--yes", options.yes, "answer operator prompts with yes (skip them)");
   app.add_option("--record", options.record, "with --script: record the run to a telemetry file (NDJSON)");

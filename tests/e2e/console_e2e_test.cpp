@@ -209,6 +209,19 @@ TEST(Console, HelpAndVersionExitZeroAndBadOptionsExit64) {
   EXPECT_NE(broken.err.find("broken.json"), std::string::npos);
 }
 
+TEST(Console, CpuPinsTheLoopThreadAndStatusSaysSo) {
+  ScratchDir dir;
+  const RunResult pinned = run_exoctl(dir, {"--no-rt", "--cpu", "0", "-c", "wait 0.05; status --json"});
+  ASSERT_EQ(pinned.exit_code, 0) << pinned.err;
+  EXPECT_NE(pinned.out.find("\"cpu\":0"), std::string::npos) << pinned.out;
+  EXPECT_NE(pinned.out.find("\"command_latency_ticks\":{"), std::string::npos) << pinned.out;
+  const RunResult unpinned = run_exoctl(dir, {"--fast", "-c", "status --json"});
+  EXPECT_NE(unpinned.out.find("\"cpu\":null"), std::string::npos) << unpinned.out;
+  const RunResult bad = run_exoctl(dir, {"--cpu", "-1"});
+  EXPECT_EQ(bad.exit_code, 64);
+  EXPECT_NE(bad.err.find("--cpu"), std::string::npos) << bad.err;
+}
+
 TEST(Console, HelpListsEveryCommandFromItsRecord) {
   ScratchDir dir;
   const RunResult run = run_exoctl(dir, {"--fast", "-c", "help; help level"});
