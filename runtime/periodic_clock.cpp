@@ -113,17 +113,17 @@ bool RealTimeClock::wait_next(uint64_t* tick) noexcept {
   if (stop_requested()) {
     return false;
   }
-  int64_t late_ns = now_ns - deadline_ns_;
+  const int64_t late_ns = now_ns - deadline_ns_;
+  // The whole lateness against the deadline slept until, as cyclictest records it.
+  latency_.record(late_ns);
   if (late_ns >= period_ns_ && policy_ == OverrunPolicy::kCatchUp) {
     count_overrun(1);
   } else if (late_ns >= period_ns_) {
     const int64_t skipped = late_ns / period_ns_;
     next_tick_ += static_cast<uint64_t>(skipped);
     deadline_ns_ += skipped * period_ns_;
-    late_ns -= skipped * period_ns_;
     count_overrun(static_cast<uint64_t>(skipped));
   }
-  latency_.record(late_ns);
   *tick = next_tick_++;
   deadline_ns_ += period_ns_;
   return true;

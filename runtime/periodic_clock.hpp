@@ -95,8 +95,9 @@ TimeSource& monotonic_time() noexcept;
 /// the tick whose deadline passed less than a period ago, at once. The tick index
 /// therefore always equals the number of whole periods elapsed since start(), so
 /// t = tick × period holds as on the simulated clock. A tick less than a period late
-/// runs at once and is not an overrun. The wake-up latency (time of waking minus the
-/// deadline of the tick that runs) of every tick goes to latency().
+/// runs at once and is not an overrun. The wake-up latency of every wake-up (time of
+/// waking minus the deadline slept until, before any skipping: what cyclictest
+/// records) goes to latency().
 ///
 /// With OverrunPolicy::kCatchUp (a simulated plant paced in real time) no period is
 /// skipped: a late loop runs the missed ticks back to back until it is on time again,

@@ -70,18 +70,18 @@ TEST(RealTimeClock, SkipsPeriodsMissedByAWholePeriodAndKeepsTickEqualToElapsedPe
     std::vector<uint64_t> ticks;          ///< ticks wait_next() gives, in order
     uint64_t overruns;
     uint64_t longest_overrun;
-    int64_t max_latency_ns;
+    int64_t max_latency_ns;               ///< the whole lateness, before skipping (as cyclictest)
   };
   const int64_t p = kPeriod_ns;
   const std::vector<Case> cases = {
       {"bodies within the period", {p / 2, p / 2, p / 2}, {0, 1, 2}, 0, 0, 0},
       {"late by less than a period runs at once", {p + p / 2, p / 2, p / 2}, {0, 1, 2}, 0, 0,
        p / 2},
-      {"late by exactly a period skips one", {2 * p, p / 2, p / 2}, {0, 2, 3}, 1, 1, 0},
+      {"late by exactly a period skips one", {2 * p, p / 2, p / 2}, {0, 2, 3}, 1, 1, p},
       {"late by three and a half periods skips three", {4 * p + p / 2, p / 4, p / 4},
-       {0, 4, 5}, 3, 3, p / 2},
+       {0, 4, 5}, 3, 3, 3 * p + p / 2},
       {"two bursts count in total and the longest is kept", {3 * p, p / 4, 2 * p, p / 4},
-       {0, 3, 4, 6}, 3, 2, 0},
+       {0, 3, 4, 6}, 3, 2, 2 * p},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
