@@ -1,5 +1,6 @@
 #include "src/telemetry/ndjson_encoder.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -132,6 +133,21 @@ void escape_json(std::string_view text, Emit&& emit) {
   emit(text.data() + run, n - run);
 }
 
+// A number's text as to_chars wrote it, with the bits of the value it was written for.
+struct NumberText {
+  uint64_t bits = 0;
+  size_t size = 0;  // 0: nothing written yet
+  char text[kMaxNumberChars];
+};
+
+// Per thread (the writer's, an offline tool's), the last text of each per-arm sample
+// field: a sample repeats most of the previous one's values (the 100 Hz IMUs' readings
+// held over ten 1 kHz samples, quantised encoders, a constant load), and the same bits
+// always give the same text, so a repeat is a copy instead of a to_chars. The output
+// does not depend on what the memo holds.
+constexpr size_t kFieldKeyCount = 19;
+thread_local std::array<std::array<NumberText, kFieldKeyCount>, kArmCount> t_last_field_text;
+
 // One record under construction in a stack buffer, appended to the output in one go.
 // Every record's size is bounded (see kLineBytes), so writes need no bounds checks.
 class Line {
@@ -151,6 +167,22 @@ class Line {
       return;
     }
     end_ = std::to_chars(end_, end_ + kMaxNumberChars, value).ptr;
+  }
+  // number(), through `last`: a copy when it holds the text of these very bits.
+  void number(double value, NumberText* last) {
+    if (!std::isfinite(value)) {
+      literal("null");
+      return;
+    }
+    uint64_t bits = 0;
+    std::memcpy(&bits, &value, sizeof bits);
+    if (last->size == 0 || last->bits != bits) {
+      const char* end = std::to_chars(last->text, last->text + kMaxNumberChars, value).ptr;
+      last->bits = bits;
+      last->size = static_cast<size_t>(end - last->text);
+    }
+    std::memcpy(end_, last->text, kMaxNumberChars);  // every number has kMaxNumberChars of room
+    end_ += last->size;
   }
   void boolean(bool value) {
     if (value) literal("true");
@@ -178,10 +210,13 @@ class Line {
   char* end_ = buffer_;
 };
 
-void arm_object(const ArmSample& arm, uint32_t fields, Line* line) {
+void arm_object(const ArmSample& arm, Arm side, uint32_t fields, Line* line) {
+  static_assert(std::size(kFieldKeys) == kFieldKeyCount);
+  std::array<NumberText, kFieldKeyCount>& last = t_last_field_text[static_cast<size_t>(index(side))];
   line->literal("{");
   bool first = true;
-  for (const FieldKey& key : kFieldKeys) {
+  for (size_t k = 0; k < kFieldKeyCount; ++k) {
+    const FieldKey& key = kFieldKeys[k];
     if ((fields & key.bit & kArmSampleFields) == 0) continue;
     if (!first) line->literal(",");
     first = false;
@@ -189,24 +224,24 @@ void arm_object(const ArmSample& arm, uint32_t fields, Line* line) {
     line->text(key.name);
     line->literal("\":");
     switch (key.bit) {
-      case kFieldThetaDeg: line->number(arm.theta_deg); break;
-      case kFieldThetaDotDps: line->number(arm.theta_dot_dps); break;
+      case kFieldThetaDeg: line->number(arm.theta_deg, &last[k]); break;
+      case kFieldThetaDotDps: line->number(arm.theta_dot_dps, &last[k]); break;
       case kFieldLevelCmd: line->integer(arm.level_cmd); break;
       case kFieldLevel: line->integer(arm.level); break;
-      case kFieldSpringMm: line->number(arm.spring_mm); break;
-      case kFieldTauNm: line->number(arm.tau_Nm); break;
-      case kFieldQDeg: line->number(arm.q_deg); break;
-      case kFieldOmegaDps: line->number(arm.omega_dps); break;
-      case kFieldPhiDeg: line->number(arm.phi_deg); break;
-      case kFieldTauDesNm: line->number(arm.tau_des_Nm); break;
-      case kFieldTauJNm: line->number(arm.tau_j_Nm); break;
-      case kFieldTauMNm: line->number(arm.tau_m_Nm); break;
-      case kFieldCurrentA: line->number(arm.current_A); break;
-      case kFieldGammaRad: line->number(arm.gamma_rad); break;
+      case kFieldSpringMm: line->number(arm.spring_mm, &last[k]); break;
+      case kFieldTauNm: line->number(arm.tau_Nm, &last[k]); break;
+      case kFieldQDeg: line->number(arm.q_deg, &last[k]); break;
+      case kFieldOmegaDps: line->number(arm.omega_dps, &last[k]); break;
+      case kFieldPhiDeg: line->number(arm.phi_deg, &last[k]); break;
+      case kFieldTauDesNm: line->number(arm.tau_des_Nm, &last[k]); break;
+      case kFieldTauJNm: line->number(arm.tau_j_Nm, &last[k]); break;
+      case kFieldTauMNm: line->number(arm.tau_m_Nm, &last[k]); break;
+      case kFieldCurrentA: line->number(arm.current_A, &last[k]); break;
+      case kFieldGammaRad: line->number(arm.gamma_rad, &last[k]); break;
       case kFieldInhibited: line->boolean(arm.inhibited); break;
       case kFieldEnabled: line->boolean(arm.enabled); break;
-      case kFieldEffortNm: line->number(arm.effort_Nm); break;
-      case kFieldLoadKg: line->number(arm.load_kg); break;
+      case kFieldEffortNm: line->number(arm.effort_Nm, &last[k]); break;
+      case kFieldLoadKg: line->number(arm.load_kg, &last[k]); break;
     }
   }
   line->literal("}");
@@ -309,9 +344,9 @@ void encode_sample(const Sample& sample, uint64_t seq, uint32_t fields, std::str
     line.text(safety_state_name(sample.state));
   }
   line.literal("\",\"left\":");
-  arm_object(sample.arm[index(Arm::kLeft)], fields, &line);
+  arm_object(sample.arm[index(Arm::kLeft)], Arm::kLeft, fields, &line);
   line.literal(",\"right\":");
-  arm_object(sample.arm[index(Arm::kRight)], fields, &line);
+  arm_object(sample.arm[index(Arm::kRight)], Arm::kRight, fields, &line);
   line.literal("}");
   line.finish(out);
 }

@@ -44,15 +44,21 @@ FdSink::FdSink(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
 
 Status FdSink::write(std::string_view bytes) {
   if (failed()) return failure_status();
+  if (buffer_.empty() && bytes.size() >= kFlushBytes) return write_out(bytes);
   buffer_.append(bytes);
   return buffer_.size() >= kFlushBytes ? flush() : Status::Ok();
 }
 
 Status FdSink::flush() {
   if (failed()) return failure_status();
-  size_t written = 0;
-  const int error = write_all(fd_, buffer_.data(), buffer_.size(), &written);
+  const Status status = write_out(buffer_);
   buffer_.clear();
+  return status;
+}
+
+Status FdSink::write_out(std::string_view bytes) {
+  size_t written = 0;
+  const int error = write_all(fd_, bytes.data(), bytes.size(), &written);
   if (error == EPIPE) return fail(name_ + ": broken pipe");
   if (error != 0) return fail(name_ + ": write failed: " + std::strerror(error));
   return Status::Ok();
@@ -75,18 +81,24 @@ void FileSink::close_file() {
 
 Status FileSink::write(std::string_view bytes) {
   if (failed()) return failure_status();
+  if (buffer_.empty() && bytes.size() >= kFlushBytes) return write_out(bytes);
   buffer_.append(bytes);
   return buffer_.size() >= kFlushBytes ? flush() : Status::Ok();
 }
 
 Status FileSink::flush() {
   if (failed()) return failure_status();
+  const Status status = write_out(buffer_);
+  buffer_.clear();
+  return status;
+}
+
+Status FileSink::write_out(std::string_view bytes) {
   size_t written = 0;
-  const int error = write_all(fd_, buffer_.data(), buffer_.size(), &written);
-  const size_t last_newline = std::string_view(buffer_.data(), written).rfind('\n');
+  const int error = write_all(fd_, bytes.data(), bytes.size(), &written);
+  const size_t last_newline = bytes.substr(0, written).rfind('\n');
   if (last_newline != std::string_view::npos) complete_bytes_ = file_bytes_ + last_newline + 1;
   file_bytes_ += written;
-  buffer_.clear();
   if (error == 0) return Status::Ok();
   // Drop a partly written line so that the file ends with its last complete record.
   std::string message = path_ + ": write failed: " + std::strerror(error);

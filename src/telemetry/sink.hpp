@@ -48,7 +48,9 @@ class Sink {
 };
 
 /// A sink on a file descriptor it does not own, buffered until flush() (or until the
-/// buffer exceeds kFlushBytes). Made for stdout, so it is live(); write(2) is retried on EINTR and
+/// buffer exceeds kFlushBytes; a write of kFlushBytes or more into an empty buffer
+/// goes to the descriptor at once, without a copy). Made for stdout, so it is live();
+/// write(2) is retried on EINTR and
 /// partial writes. EPIPE fails the sink with "NAME: broken pipe", any other error with
 /// "NAME: write failed: REASON".
 class FdSink : public Sink {
@@ -64,13 +66,17 @@ class FdSink : public Sink {
   bool live() const override { return true; }
 
  private:
+  /// Writes `bytes` to the descriptor (see the class comment for the errors).
+  Status write_out(std::string_view bytes);
+
   int fd_;
   std::string name_;
   std::string buffer_;
 };
 
 /// A sink writing a file it creates or truncates, buffered until flush() (or until the
-/// buffer exceeds kFlushBytes). A write error (ENOSPC, EIO, ...) truncates the file to
+/// buffer exceeds kFlushBytes; a write of kFlushBytes or more into an empty buffer
+/// goes to the file at once, without a copy). A write error (ENOSPC, EIO, ...) truncates the file to
 /// its last complete line, closes it and fails the sink with
 /// "PATH: write failed: REASON" (e.g. "No space left on device"); the file stays valid
 /// NDJSON. Where a partly written line cannot be cut off (a pipe or device given as the
@@ -93,6 +99,8 @@ class FileSink : public Sink {
  private:
   FileSink(int fd, std::string path);
   void close_file();
+  /// Writes `bytes` to the file (see the class comment for the errors).
+  Status write_out(std::string_view bytes);
 
   int fd_;
   std::string path_;

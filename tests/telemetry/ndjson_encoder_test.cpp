@@ -107,6 +107,37 @@ TEST(NdjsonEncoder, SampleRoundTripsEveryFieldExactly) {
   }
 }
 
+TEST(NdjsonEncoder, ASampleEncodesTheSameWhateverWasEncodedBefore) {
+  // The encoder keeps each field's last text per thread: what came before, repeated
+  // values, a value that differs from the last only in the sign of zero or in its last
+  // bit, and a NaN after a number must not change a byte.
+  Rng rng(77);
+  Sample target = random_sample(&rng);
+  std::string first;
+  encode_sample(target, 9, kHpulseSampleFields, &first);
+  Sample near = target;
+  for (ArmSample& arm : near.arm) {
+    arm.theta_deg = std::nextafter(arm.theta_deg, 1e300);
+    arm.spring_mm = -0.0;
+    arm.tau_Nm = kNaN;
+  }
+  Sample zero = target;
+  for (ArmSample& arm : zero.arm) arm.spring_mm = 0.0;
+  for (const Sample* before : {&near, &zero, &target, &near, &target}) {
+    std::string scratch;
+    encode_sample(*before, 1, kHpulseSampleFields, &scratch);
+    encode_sample(*before, 1, kHpulseSampleFields, &scratch);
+    std::string again;
+    encode_sample(target, 9, kHpulseSampleFields, &again);
+    EXPECT_EQ(again, first);
+  }
+  std::string negative, positive;
+  encode_sample(near, 0, kFieldSpringMm, &negative);
+  encode_sample(zero, 0, kFieldSpringMm, &positive);
+  EXPECT_NE(negative.find("\"spring_mm\":-0}"), std::string::npos) << negative;
+  EXPECT_NE(positive.find("\"spring_mm\":0}"), std::string::npos) << positive;
+}
+
 TEST(NdjsonEncoder, SampleKeysComeInTheDocumentedOrder) {
   Rng rng(7);
   std::string line;

@@ -184,6 +184,61 @@ TEST(FileSink, AFailedWriteLeavesTheFileEndingAtItsLastCompleteLine) {
   std::remove(path.c_str());
 }
 
+/// Complete lines of at least `bytes` in all.
+std::string lines_of_at_least(size_t bytes) {
+  std::string text;
+  for (int n = 0; text.size() < bytes; ++n) text += "{\"n\":" + std::to_string(n) + ",\"pad\":\"xxxxxxxxxxxxxxxx\"}\n";
+  return text;
+}
+
+TEST(FileSink, ABigWriteIntoAnEmptyBufferGoesToTheFileAtOnceAfterWhatWasBuffered) {
+  const std::string path = temp_path("big.ndjson");
+  auto opened = FileSink::open(path);
+  ASSERT_TRUE(opened.ok()) << opened.status().message();
+  FileSink& sink = *opened.value();
+  const std::string big = lines_of_at_least(FileSink::kFlushBytes);
+  ASSERT_TRUE(sink.write(big).ok());
+  EXPECT_EQ(read_file(path), big);  // no flush needed
+  ASSERT_TRUE(sink.write("{\"small\":1}\n").ok());
+  ASSERT_TRUE(sink.write(big).ok());  // the buffer was not empty: appended, then flushed, in order
+  ASSERT_TRUE(sink.flush().ok());
+  EXPECT_EQ(read_file(path), big + "{\"small\":1}\n" + big);
+  opened.value().reset();
+  std::remove(path.c_str());
+}
+
+TEST(FileSink, ABigWriteStoppedPartWayLeavesTheFileEndingAtItsLastCompleteLine) {
+  const std::string path = temp_path("big-limit.ndjson");
+  auto opened = FileSink::open(path);
+  ASSERT_TRUE(opened.ok()) << opened.status().message();
+  FileSink& sink = *opened.value();
+  const std::string first = "{\"n\":\"first\"}\n";
+  ASSERT_TRUE(sink.write(first).ok());
+  ASSERT_TRUE(sink.flush().ok());
+  const std::string big = lines_of_at_least(FileSink::kFlushBytes);
+  const size_t cut = big.size() / 2 + 7;
+  {
+    FileSizeLimit limit(first.size() + cut);
+    EXPECT_EQ(sink.write(big).message(), path + ": write failed: File too large");
+  }
+  EXPECT_TRUE(sink.failed());
+  const std::string written = read_file(path);
+  const size_t complete = big.substr(0, cut).rfind('\n') + 1;
+  EXPECT_EQ(written, first + big.substr(0, complete));
+  opened.value().reset();
+  std::remove(path.c_str());
+}
+
+TEST(FdSink, ABigWriteIntoAnEmptyBufferGoesToTheDescriptorAtOnce) {
+  Pipe pipe;
+  ASSERT_GE(::fcntl(pipe.write_end(), F_SETPIPE_SZ, 4 * FdSink::kFlushBytes),
+            static_cast<int>(2 * FdSink::kFlushBytes));
+  FdSink sink(pipe.write_end(), "stdout");
+  const std::string big = lines_of_at_least(FdSink::kFlushBytes);
+  ASSERT_TRUE(sink.write(big).ok());
+  EXPECT_EQ(read_available(pipe.read_end()), big);
+}
+
 /// The lines of `text`, each of which must parse as JSON; `text` must be empty or end
 /// with a newline.
 size_t count_json_lines(const std::string& text) {

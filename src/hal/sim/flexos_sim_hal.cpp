@@ -56,6 +56,7 @@ Status FlexosSimHal::configure(const Profile& profile, ParamTable* params) {
     arm_imu_[i].set_noise(true);
     arm_imu_[i].reset(0.0, config_.angle_min_deg, 0.0);
   }
+  clear_angle_memos();
   return Status::Ok();
 }
 
@@ -64,6 +65,7 @@ Status FlexosSimHal::check_profile(const Profile& profile) {
 }
 
 void FlexosSimHal::push_config() noexcept {
+  clear_angle_memos();
   trunk_.set_transition(config_.transition_s);
   for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
     subject_[i].set_transition(config_.transition_s);
@@ -75,6 +77,14 @@ double FlexosSimHal::arm_angle_deg(size_t i, double t_s) const noexcept {
   return std::clamp(subject_[i].angle_deg(t_s), config_.angle_min_deg, config_.angle_max_deg);
 }
 
+double FlexosSimHal::memo_angle_deg(size_t i, double t_s) noexcept {
+  return angle_memo_[i].at(t_s, [this, i](double t) noexcept { return arm_angle_deg(i, t); });
+}
+
+void FlexosSimHal::clear_angle_memos() noexcept {
+  for (ExactMemo& memo : angle_memo_) memo.clear();
+}
+
 FlexosSimHal::Motion FlexosSimHal::differences(double q0, double q1, double q2) const noexcept {
   Motion motion;
   motion.angle_deg = q0;
@@ -83,8 +93,8 @@ FlexosSimHal::Motion FlexosSimHal::differences(double q0, double q1, double q2) 
   return motion;
 }
 
-FlexosSimHal::Motion FlexosSimHal::arm_motion(size_t i, double t_s) const noexcept {
-  return differences(arm_angle_deg(i, t_s), arm_angle_deg(i, t_s + dt_s_), arm_angle_deg(i, t_s + 2.0 * dt_s_));
+FlexosSimHal::Motion FlexosSimHal::arm_motion(size_t i, double t_s) noexcept {
+  return differences(memo_angle_deg(i, t_s), memo_angle_deg(i, t_s + dt_s_), memo_angle_deg(i, t_s + 2.0 * dt_s_));
 }
 
 FlexosSimHal::Motion FlexosSimHal::trunk_motion(double t_s) const noexcept {
@@ -97,7 +107,7 @@ double FlexosSimHal::effort_Nm(size_t i, double t_s, double shoulder_deg) noexce
   state.shoulder_deg = shoulder_deg;
   state.elbow_deg = subject_[i].elbow_deg(t_s);
   state.accel_rad_per_s2 = forward_second_difference_rad_per_s2(
-      state.shoulder_deg, arm_angle_deg(i, t_s + h_s), arm_angle_deg(i, t_s + 2.0 * h_s), h_s);
+      state.shoulder_deg, memo_angle_deg(i, t_s + h_s), memo_angle_deg(i, t_s + 2.0 * h_s), h_s);
   state.load_kg = subject_[i].load_kg(t_s);
   state.exo_torque_Nm = worn_ ? plant_[i].joint_torque_Nm() : 0.0;
   return effort_[i].effort_Nm(config_.effort.arm, config_.effort.subject, state);
@@ -203,6 +213,7 @@ void FlexosSimHal::apply(const LoopCommand& command) noexcept {
   }
   apply_trunk_command(command, t_s, &trunk_);
   apply_subject_command(command, t_s, &subject_);
+  clear_angle_memos();
 }
 
 void FlexosSimHal::param_changed(int /*param_index*/) noexcept {

@@ -53,6 +53,7 @@
 #include "src/hal/sim/sea_plant.hpp"
 #include "src/hal/sim/sim_fault_injector.hpp"
 #include "src/hal/sim/subject_sim.hpp"
+#include "src/hal/sim/exact_memo.hpp"
 
 namespace exo {
 
@@ -121,10 +122,14 @@ class FlexosSimHal final : public Hal {
   struct Motion {
     double angle_deg = 0, rate_dps = 0, accel_dps2 = 0;
   };
-  Motion arm_motion(size_t i, double t_s) const noexcept;
+  Motion arm_motion(size_t i, double t_s) noexcept;
   Motion trunk_motion(double t_s) const noexcept;
   Motion differences(double q0, double q1, double q2) const noexcept;
   double arm_angle_deg(size_t i, double t_s) const noexcept;
+  /// arm_angle_deg through the arm's memo (see angle_memo_).
+  double memo_angle_deg(size_t i, double t_s) noexcept;
+  /// Forgets the memos (the trajectories or their clamp changed).
+  void clear_angle_memos() noexcept;
   void push_config() noexcept;
   double effort_Nm(size_t i, double t_s, double shoulder_deg) noexcept;
   bool fault_active(SimFaultClass cls, SimFaultTarget target) const noexcept {
@@ -145,6 +150,9 @@ class FlexosSimHal final : public Hal {
   SensorFrame frame_;
   std::atomic<bool> emergency_stop_{false};  ///< set by emergency_stop() from any thread
   std::array<SubjectSim, kArmCount> subject_{};
+  /// arm_angle_deg(i, t) by t, per arm: cleared whenever a subject or the config
+  /// changes (configure, push_config, apply).
+  std::array<ExactMemo, kArmCount> angle_memo_{};
   SubjectSim trunk_;
   std::array<SeaPlant, kArmCount> plant_{};
   std::array<ImuSim, kArmCount> arm_imu_{};

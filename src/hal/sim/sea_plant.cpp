@@ -60,8 +60,13 @@ void SeaPlant::reset(double link_angle_rad) noexcept {
 
 void SeaPlant::step(double motor_torque_Nm, const LinkMotion& link, double dt_s) noexcept {
   const double torque_Nm = std::isfinite(motor_torque_Nm) ? motor_torque_Nm : 0.0;
-  const int n = std::min(sea_plant_substeps(config_, dt_s), kSeaPlantMaxSubsteps);
-  const double h = dt_s / n;
+  if (dt_s != substeps_dt_s_) {
+    substeps_ = std::min(sea_plant_substeps(config_, dt_s), kSeaPlantMaxSubsteps);
+    substep_s_ = dt_s / substeps_;
+    substeps_dt_s_ = dt_s;
+  }
+  const int n = substeps_;
+  const double h = substep_s_;
   const double kj = config_.stiffness_Nm_per_rad;
   const double B = config_.motor_inertia_kg_m2;
   for (int i = 1; i <= n; ++i) {

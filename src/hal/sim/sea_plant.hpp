@@ -16,6 +16,8 @@
 /// n is the smallest whole number with λ·h < 0.2, λ = max(ωs, (c + F / v_s) / B),
 /// where ωs = sqrt(kj / (2B)) is the SEA's natural frequency at γ = 0 (its highest)
 /// and (c + F / v_s) / B the friction's fastest rate (its slope at v = 0 over B).
+#include <limits>
+
 #include "src/core/status.hpp"
 
 namespace exo {
@@ -58,7 +60,10 @@ struct LinkMotion {
 class SeaPlant {
  public:
   /// Replaces the constants, keeping the state. Real-time safe.
-  void set_config(const SeaPlantConfig& config) noexcept { config_ = config; }
+  void set_config(const SeaPlantConfig& config) noexcept {
+    config_ = config;
+    substeps_dt_s_ = kNoPeriod;
+  }
   /// Link and motor at rest at `link_angle_rad`, no deflection. Real-time safe.
   void reset(double link_angle_rad) noexcept;
   /// Advances by dt_s with the motor torque held at motor_torque_Nm (a non-finite
@@ -81,6 +86,13 @@ class SeaPlant {
 
  private:
   SeaPlantConfig config_;
+  /// No period worked out yet (NaN: unequal to every period).
+  static constexpr double kNoPeriod = std::numeric_limits<double>::quiet_NaN();
+  /// The sub-steps of a period of substeps_dt_s_ and their length, s:
+  /// sea_plant_substeps() once per config and period, not every step.
+  double substeps_dt_s_ = kNoPeriod;
+  int substeps_ = 1;
+  double substep_s_ = 0;
   double motor_angle_rad_ = 0;
   double motor_rate_rad_per_s_ = 0;
   LinkMotion link_;

@@ -112,8 +112,8 @@ void SimFaultInjector::finish(const SimFaultInjection& injection) noexcept {
   if (injection.spec.cls == SimFaultClass::kClockStep) step_realtime_ns(-clock_step_ns(injection));
 }
 
-const SimFaultInjection* SimFaultInjector::find(SimFaultClass cls, SimFaultTarget target,
-                                                uint64_t tick) const noexcept {
+const SimFaultInjection* SimFaultInjector::find_held(SimFaultClass cls, SimFaultTarget target,
+                                                     uint64_t tick) const noexcept {
   const bool any_target = sim_fault_is_device_wide(cls);
   for (int i = 0; i < count_; ++i) {
     const SimFaultInjection& injection = slots_[static_cast<size_t>(i)];
@@ -124,7 +124,8 @@ const SimFaultInjection* SimFaultInjector::find(SimFaultClass cls, SimFaultTarge
   return nullptr;
 }
 
-double SimFaultInjector::total_magnitude(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept {
+double SimFaultInjector::total_magnitude_held(SimFaultClass cls, SimFaultTarget target,
+                                              uint64_t tick) const noexcept {
   const bool any_target = sim_fault_is_device_wide(cls);
   double total = 0;
   for (int i = 0; i < count_; ++i) {
@@ -136,14 +137,14 @@ double SimFaultInjector::total_magnitude(SimFaultClass cls, SimFaultTarget targe
   return total;
 }
 
-uint32_t SimFaultInjector::missed_cycles(uint64_t tick) const noexcept {
+uint32_t SimFaultInjector::missed_cycles_held(uint64_t tick) const noexcept {
   const double cycles = std::round(total_magnitude(SimFaultClass::kOverrunBurst, SimFaultTarget::kLeft, tick));
   if (!(cycles > 0)) return 0;
   constexpr double kMax = std::numeric_limits<uint32_t>::max();
   return cycles < kMax ? static_cast<uint32_t>(cycles) : std::numeric_limits<uint32_t>::max();
 }
 
-double SimFaultInjector::take_hang_s(uint64_t tick) noexcept {
+double SimFaultInjector::take_hang_s_held(uint64_t tick) noexcept {
   for (int i = 0; i < count_; ++i) {
     SimFaultInjection& injection = slots_[static_cast<size_t>(i)];
     if (injection.spec.cls == SimFaultClass::kLoopHang && !injection.hung && injection.onset_tick <= tick &&
@@ -155,7 +156,7 @@ double SimFaultInjector::take_hang_s(uint64_t tick) noexcept {
   return 0;
 }
 
-int SimFaultInjector::active_count(uint64_t tick) const noexcept {
+int SimFaultInjector::active_count_held(uint64_t tick) const noexcept {
   int active = 0;
   for (int i = 0; i < count_; ++i) {
     const SimFaultInjection& injection = slots_[static_cast<size_t>(i)];

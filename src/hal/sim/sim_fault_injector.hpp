@@ -80,24 +80,31 @@ class SimFaultInjector {
   template <class OnEnd>
   void advance(uint64_t tick, OnEnd&& on_end) noexcept;
 
+  // The queries below answer at once, inline, while nothing is held (the common case:
+  // the simulators ask them several times per tick).
+
   /// The first injection of `cls` on `target` acting at `tick` (the target is not
   /// compared for a device-wide class), or nullptr. Real-time safe.
-  const SimFaultInjection* find(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept;
+  const SimFaultInjection* find(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept {
+    return count_ == 0 ? nullptr : find_held(cls, target, tick);
+  }
   bool active(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept {
     return find(cls, target, tick) != nullptr;
   }
   /// The sum of the magnitudes of the injections of `cls` on `target` acting at
   /// `tick` (0 when none). Real-time safe.
-  double total_magnitude(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept;
+  double total_magnitude(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept {
+    return count_ == 0 ? 0.0 : total_magnitude_held(cls, target, tick);
+  }
   /// overrun_burst: the bus cycles missed at `tick`, round(the total magnitude), at
   /// least 0. Real-time safe.
-  uint32_t missed_cycles(uint64_t tick) const noexcept;
+  uint32_t missed_cycles(uint64_t tick) const noexcept { return count_ == 0 ? 0 : missed_cycles_held(tick); }
   /// loop_hang: the wall time to block for now, s, of the first injection acting at
   /// `tick` whose wait was not taken yet (marked taken); 0 when none. Real-time safe.
-  double take_hang_s(uint64_t tick) noexcept;
+  double take_hang_s(uint64_t tick) noexcept { return count_ == 0 ? 0.0 : take_hang_s_held(tick); }
 
   /// Injections acting at `tick`. Real-time safe.
-  int active_count(uint64_t tick) const noexcept;
+  int active_count(uint64_t tick) const noexcept { return count_ == 0 ? 0 : active_count_held(tick); }
   /// Injections held (waiting for their onset or acting). Real-time safe.
   int held_count() const noexcept { return count_; }
   /// The held injections, oldest first (held_count() of them). Real-time safe.
@@ -106,6 +113,13 @@ class SimFaultInjector {
   uint64_t refused_count() const noexcept { return refused_; }
 
  private:
+  // The queries above over the held injections.
+  const SimFaultInjection* find_held(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept;
+  double total_magnitude_held(SimFaultClass cls, SimFaultTarget target, uint64_t tick) const noexcept;
+  uint32_t missed_cycles_held(uint64_t tick) const noexcept;
+  double take_hang_s_held(uint64_t tick) noexcept;
+  int active_count_held(uint64_t tick) const noexcept;
+
   bool refuse() noexcept;
   void start(SimFaultInjection* injection) noexcept;
   void finish(const SimFaultInjection& injection) noexcept;

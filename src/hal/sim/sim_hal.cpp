@@ -96,7 +96,7 @@ void SimHal::read(SensorFrame* frame) noexcept {
     for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
       ArmSensors& arm = frame_.arm[i];
       const auto target = static_cast<SimFaultTarget>(i);
-      const double angle_deg = subject_[i].angle_deg(t_s);
+      const double angle_deg = subject_[i].sampled_angle_deg(t_s);
       const double reading_deg = sensor_[i].measure(angle_deg);
       if (!fault_active(SimFaultClass::kImuStale, i)) {
         arm.theta_deg = fault_active(SimFaultClass::kImuNan, i)

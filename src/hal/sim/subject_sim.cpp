@@ -62,14 +62,15 @@ void SubjectSim::start(const Trajectory& next) noexcept {
   trajectory_ = next;
 }
 
-double SubjectSim::trajectory_deg(double t_s) const noexcept {
+template <class Sine>
+double SubjectSim::trajectory_deg(double t_s, Sine&& sine) const noexcept {
   const double elapsed_s = t_s - trajectory_.start_s;
   switch (trajectory_.kind) {
     case Kind::kHold:
       return trajectory_.a;
     case Kind::kSine:
       if (!(trajectory_.c > 0)) return trajectory_.a;
-      return trajectory_.a + trajectory_.b * std::sin(2.0 * std::numbers::pi * elapsed_s / trajectory_.c);
+      return trajectory_.a + trajectory_.b * sine(2.0 * std::numbers::pi * elapsed_s / trajectory_.c);
     case Kind::kTrace:
       return interpolate(*trajectory_.t_s, *trajectory_.theta_deg, trajectory_.t_s->front() + elapsed_s);
   }
@@ -89,7 +90,17 @@ double SubjectSim::blend(double t_s, double from, double to) const noexcept {
   return from + s * (to - from);
 }
 
-double SubjectSim::angle_deg(double t_s) const noexcept { return blend(t_s, blend_from_deg_, trajectory_deg(t_s)); }
+double SubjectSim::memo_sin(double phase_rad) noexcept {
+  return sine_memo_.at(phase_rad, [](double x) noexcept { return std::sin(x); });
+}
+
+double SubjectSim::angle_deg(double t_s) const noexcept {
+  return blend(t_s, blend_from_deg_, trajectory_deg(t_s, [](double x) noexcept { return std::sin(x); }));
+}
+
+double SubjectSim::sampled_angle_deg(double t_s) noexcept {
+  return blend(t_s, blend_from_deg_, trajectory_deg(t_s, [this](double x) noexcept { return memo_sin(x); }));
+}
 
 double SubjectSim::elbow_deg(double t_s) const noexcept {
   return blend(t_s, blend_from_elbow_deg_, trajectory_elbow_deg(t_s));
@@ -109,7 +120,7 @@ double SubjectSim::accel_rad_per_s2(double t_s, double h_s) noexcept {
       diff_period_s_ = trajectory_.c;
     }
     const double middle = 2.0 * std::numbers::pi * (elapsed_s + h_s) / trajectory_.c;
-    return trajectory_.b * diff_coef_ * std::sin(middle) / (h_s * h_s) * kRadPerDeg;
+    return trajectory_.b * diff_coef_ * memo_sin(middle) / (h_s * h_s) * kRadPerDeg;
   }
   const double q0 = angle_deg(t_s), q1 = angle_deg(t_s + h_s), q2 = angle_deg(t_s + 2.0 * h_s);
   return (q0 - 2.0 * q1 + q2) / (h_s * h_s) * kRadPerDeg;

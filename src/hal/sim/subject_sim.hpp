@@ -14,6 +14,7 @@
 #include "src/core/arm.hpp"
 #include "src/core/trace.hpp"
 #include "src/devices/device_command.hpp"
+#include "src/hal/sim/exact_memo.hpp"
 
 namespace exo {
 
@@ -45,10 +46,14 @@ class SubjectSim {
   void set_load(double load_kg) noexcept { commanded_load_kg_ = load_kg; }
   /// The angle at t_s ≥ the last change, deg. Real-time safe.
   double angle_deg(double t_s) const noexcept;
+  /// angle_deg(t_s), the same value, the sine's through the memo that the closed-form
+  /// acceleration fills (the phase at t + h there is usually the phase here h
+  /// later). Real-time safe.
+  double sampled_angle_deg(double t_s) noexcept;
   /// The angle's acceleration at t_s ≥ the last change from the forward second
   /// difference (q(t) − 2·q(t + h) + q(t + 2h)) / h², rad/s² (0 when h_s is not
   /// positive). A sine past its blend gets the same difference in closed form
-  /// (one sine instead of three), a hold past its blend exactly 0.
+  /// (one sine instead of three, through the memo), a hold past its blend exactly 0.
   /// Real-time safe.
   double accel_rad_per_s2(double t_s, double h_s) noexcept;
   /// The elbow flexion at t_s ≥ the last change, deg. Real-time safe.
@@ -69,7 +74,11 @@ class SubjectSim {
   };
 
   void start(const Trajectory& next) noexcept;
-  double trajectory_deg(double t_s) const noexcept;
+  /// The trajectory's angle at t_s, deg; `sine` is std::sin or the memo's.
+  template <class Sine>
+  double trajectory_deg(double t_s, Sine&& sine) const noexcept;
+  /// std::sin(phase_rad) through sine_memo_.
+  double memo_sin(double phase_rad) noexcept;
   double trajectory_elbow_deg(double t_s) const noexcept;
   double blend(double t_s, double from, double to) const noexcept;
 
@@ -82,6 +91,8 @@ class SubjectSim {
   /// Sine second difference over phase steps θ = 2π·h / period: 2·cos θ − 2, for the
   /// h and period it was computed for.
   double diff_h_s_ = -1, diff_period_s_ = -1, diff_coef_ = 0;
+  /// std::sin by its argument (a pure function: never cleared).
+  ExactMemo sine_memo_;
 };
 
 /// Applies a kSimHold, kSimSine, kSimTrace or kSimLoad command to the subjects of the
