@@ -386,6 +386,7 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
 }
 
 void ControlLoop::run() noexcept {
+  name_this_thread(kLoopThreadName);
   grant_ = setup_realtime_thread(options_.fifo_priority, options_.want_fifo, options_.want_mlock, options_.cpu);
   grant_ready_.store(true, std::memory_order_release);
   if (watchdog_ && options_.simulated_clock) watchdog_->watch_cpu_time_of_this_thread();

@@ -121,4 +121,6 @@ std::string describe(const RtGrant& grant) {
   return text;
 }
 
+void name_this_thread(const char* name) noexcept { pthread_setname_np(pthread_self(), name); }
+
 }  // namespace exo

@@ -34,4 +34,14 @@ RtGrant setup_realtime_thread(int fifo_priority, bool want_fifo, bool want_mlock
 /// (mlockall not requested), timer slack 1 ns". Not real-time.
 std::string describe(const RtGrant& grant);
 
+/// The runtime's thread names (as `top -H`, `ps -L` and gdb show them, and as the
+/// benchmark finds its threads by): at most 15 characters.
+inline constexpr const char* kLoopThreadName = "exo-loop";
+inline constexpr const char* kWatchdogThreadName = "exo-watchdog";
+inline constexpr const char* kWriterThreadName = "exo-telemetry";
+
+/// Names the calling thread (pthread_setname_np); a failure is ignored. Called at the
+/// start of a runtime thread, before the loop's first tick. Not real-time.
+void name_this_thread(const char* name) noexcept;
+
 }  // namespace exo

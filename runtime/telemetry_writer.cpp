@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "runtime/rt_setup.hpp"
 #include "src/telemetry/flight_recorder.hpp"
 
 namespace exo {
@@ -82,6 +83,7 @@ void TelemetryWriter::drain_now() {
 }
 
 void TelemetryWriter::run() {
+  name_this_thread(kWriterThreadName);
   while (!stop_requested_.load(std::memory_order_acquire)) {
     if (drain_pass(false) == 0) {
       const timespec idle{0, kIdleSleep_ns};

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "runtime/rt_setup.hpp"
+
 namespace exo {
 namespace {
 
@@ -41,6 +43,7 @@ void Watchdog::watch_cpu_time_of_this_thread() noexcept {
 }
 
 void Watchdog::run() noexcept {
+  name_this_thread(kWatchdogThreadName);
   const auto look = std::chrono::nanoseconds(timeout_ns_ / kLooksPerTimeout);
   clockid_t clock = clock_.load(std::memory_order_acquire);
   uint64_t seen = heartbeat_.load(std::memory_order_relaxed);

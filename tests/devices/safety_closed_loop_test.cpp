@@ -110,8 +110,9 @@ TEST(SafetyClosedLoop, EveryFlexosFaultLatchesItsCodeInTimeAndReachesItsSafeStat
     rig.run(c.duration_s + 1.0);
     const FaultRecord* fault = first_fault(rig, onset);
     ASSERT_NE(fault, nullptr);
-    if (fault->code != c.also)
+    if (fault->code != c.also) {
       EXPECT_EQ(fault_code_name(fault->code), fault_code_name(sim_fault_info(c.cls).expected));
+    }
     EXPECT_LE(fault->tick - onset, c.max_detect_ticks);
     if (fault->reaction == Reaction::kSs1)
       expect_ss1_from(rig, fault->tick);

@@ -127,15 +127,15 @@ TEST(RtSetup, DescribeNamesWhatWasGrantedAndWhyTheRestWasNot) {
   };
   const std::vector<Case> cases = {
       {"everything granted",
-       {true, true, 80, true, "", "", "", ""},
+       {true, true, 80, true, "", "", "", "", -1, ""},
        "SCHED_FIFO 80, mlockall, timer slack 1 ns"},
       {"fifo refused",
        {true, false, 0, true, "SCHED_FIFO refused: Operation not permitted", "",
-        "SCHED_FIFO refused: Operation not permitted", ""},
+        "SCHED_FIFO refused: Operation not permitted", "", -1, ""},
        "SCHED_OTHER (SCHED_FIFO refused: Operation not permitted), mlockall, timer slack 1 ns"},
       {"nothing granted",
        {false, false, 0, false, "x; y; z", "timer slack 1 ns refused: Invalid argument",
-        "SCHED_FIFO not requested", "mlockall refused: Cannot allocate memory"},
+        "SCHED_FIFO not requested", "mlockall refused: Cannot allocate memory", -1, ""},
        "SCHED_OTHER (SCHED_FIFO not requested), no mlockall (mlockall refused: Cannot "
        "allocate memory), default timer slack (timer slack 1 ns refused: Invalid argument)"},
       {"pinned",
