@@ -85,11 +85,15 @@ target_link_libraries(exoctl PRIVATE exo_console exo_runtime exo_core CLI11::CLI
 
 if(EXO_BENCH AND NOT EXO_TSAN)
   find_package(benchmark QUIET)
+  # The measurements as a library (tests/bench tests its parsers and statistics),
+  # and the program around it.
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/bench/*.cpp)
-  if(bench_sources)
-    add_executable(exoctl_bench ${bench_sources})
-    target_link_libraries(exoctl_bench PRIVATE exo_runtime exo_core nlohmann_json::nlohmann_json)
-  endif()
+  list(REMOVE_ITEM bench_sources ${CMAKE_SOURCE_DIR}/scripts/bench/bench_main.cpp)
+  add_library(exo_bench STATIC ${bench_sources})
+  target_include_directories(exo_bench PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(exo_bench PUBLIC exo_runtime exo_core nlohmann_json::nlohmann_json)
+  add_executable(exoctl_bench scripts/bench/bench_main.cpp)
+  target_link_libraries(exoctl_bench PRIVATE exo_bench)
 endif()
 
 enable_testing()

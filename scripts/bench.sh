@@ -3,7 +3,9 @@
 # (setup.sh), builds (build.sh), runs build/exoctl_bench and prints its table, or with
 # --json one JSON object on stdout (everything else goes to stderr).
 # Usage: scripts/bench.sh [--json] [--quick]
-#   --quick  3 repetitions of shorter measurements (a smoke run, under 30 s)
+#   --quick  shorter measurements, 3 repetitions (5 of the real-time ones): a smoke run of
+#            about two minutes; the full run takes about 20 (the real-time figures need
+#            root for SCHED_FIFO and mlockall, and cyclictest from rt-tests)
 # EXO_BENCH_BUILD_DIR overrides the build directory (default: build).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,7 +15,7 @@ for arg in "$@"; do
   case "$arg" in
     --json | --quick) bench_args+=("$arg") ;;
     -h | --help)
-      sed -n 's/^# \{0,1\}//;2,7p' "$0"
+      sed -n 's/^# \{0,1\}//;2,9p' "$0"
       exit 0
       ;;
     *)
@@ -45,7 +47,7 @@ if grep -q '^CMAKE_BUILD_TYPE:STRING=Debug$' "$cache"; then
 fi
 
 shown_build=${build#"$root"/}
-bench_args+=(--profile profiles/hpulse.json)
+bench_args+=(--profile profiles/hpulse.json --flexos-profile profiles/flexos.json)
 exec "$build/exoctl_bench" "${bench_args[@]}" \
   --command "scripts/setup.sh" \
   --command "scripts/build.sh $shown_build -DEXO_BENCH=ON" \

@@ -39,6 +39,10 @@ exo_test(test_e2e       e2e       LIBS exo_console nlohmann_json::nlohmann_json 
 if(TARGET test_e2e)
   add_dependencies(test_e2e exoctl)
 endif()
+# scripts/bench: the benchmark's parsers and statistics (never its timings).
+if(TARGET exo_bench)
+  exo_test(test_bench   bench     LIBS exo_bench)
+endif()
 
 # Fuzz targets; their corpora are replayed by the normal suite (label `fuzz`).
 add_subdirectory(fuzz)

@@ -2,7 +2,8 @@
 // against a reference measured side by side in the same run, with medians over
 // interleaved repetitions. Prints; never asserts.
 //
-// Usage: exoctl_bench [--json] [--quick] [--runs N] [--profile PATH] [--command TEXT]...
+// Usage: exoctl_bench [--json] [--quick] [--runs N] [--rt-runs N] [--profile PATH]
+//                     [--flexos-profile PATH] [--no-rt] [--command TEXT]...
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +12,8 @@
 #include "scripts/bench/measurements.hpp"
 #include "scripts/bench/notes.hpp"
 #include "scripts/bench/protocol_bench.hpp"
+#include "scripts/bench/realtime_measurements.hpp"
+#include "src/devices/flexos/flexos_config.hpp"
 #include "src/devices/hpulse/hpulse_config.hpp"
 
 namespace {
@@ -23,13 +26,17 @@ constexpr int kExitUsage = 64;
 constexpr int kExitConfig = 78;
 constexpr int kFullRuns = 7;
 constexpr int kQuickRuns = 3;
+constexpr int kRtRuns = 5;
 constexpr long kMaxRuns = 1000;
 
 struct Args {
   bool json = false;
   bool quick = false;
-  int runs = 0;  ///< 0: kFullRuns, or kQuickRuns with --quick
+  int runs = 0;     ///< 0: kFullRuns, or kQuickRuns with --quick
+  int rt_runs = 0;  ///< 0: kRtRuns
+  bool rt = true;   ///< the real-time figures (1, 2, 3, 6)
   std::string profile;
+  std::string flexos_profile;  ///< "": flexos.json beside the H-PULSE profile
   std::vector<std::string> commands;
 };
 
@@ -41,21 +48,26 @@ bool parse_args(int argc, char** argv, Args* args) {
       args->json = true;
     } else if (arg == "--quick") {
       args->quick = true;
-    } else if (arg == "--runs" && has_value) {
+    } else if (arg == "--no-rt") {
+      args->rt = false;
+    } else if ((arg == "--runs" || arg == "--rt-runs") && has_value) {
       char* end = nullptr;
       const long runs = std::strtol(argv[++i], &end, 10);
       if (*end != '\0' || runs < 1 || runs > kMaxRuns) {
-        std::cerr << "exoctl_bench: --runs " << argv[i] << ": expected a whole number 1.." << kMaxRuns << "\n";
+        std::cerr << "exoctl_bench: " << arg << " " << argv[i] << ": expected a whole number 1.." << kMaxRuns << "\n";
         return false;
       }
-      args->runs = static_cast<int>(runs);
+      (arg == "--runs" ? args->runs : args->rt_runs) = static_cast<int>(runs);
     } else if (arg == "--profile" && has_value) {
       args->profile = argv[++i];
+    } else if (arg == "--flexos-profile" && has_value) {
+      args->flexos_profile = argv[++i];
     } else if (arg == "--command" && has_value) {
       args->commands.emplace_back(argv[++i]);
     } else {
       std::cerr << "exoctl_bench: unknown or incomplete option '" << arg
-                << "' (--json, --quick, --runs N, --profile PATH, --command TEXT)\n";
+                << "' (--json, --quick, --runs N, --rt-runs N, --no-rt, --profile PATH,"
+                   " --flexos-profile PATH, --command TEXT)\n";
       return false;
     }
   }
@@ -80,6 +92,13 @@ Status check_profile(const Profile& profile, const std::string& path, Result<Hpu
   if (Status s = rig.configure(profile); !s) return s;
   *config = hpulse_config_from_profile(profile);
   return config->status();
+}
+
+/// The Flexos profile, checked the way exoctl checks a session's profile.
+Status check_flexos_profile(const Profile& profile, const std::string& path) {
+  if (profile.device != "flexos")
+    return Status::Error(path + ": device: the profile is for '" + profile.device + "', not 'flexos'");
+  return flexos_config_from_profile(profile).status();
 }
 
 }  // namespace
@@ -111,16 +130,36 @@ int main(int argc, char** argv) {
     results.commands.push_back(self);
   }
 
+  const std::string flexos_path = args.flexos_profile.empty()
+                                      ? (fs::path(profile_path).parent_path() / "flexos.json").string()
+                                      : args.flexos_profile;
+  Result<Profile> flexos = load_profile(flexos_path);
+  const Status flexos_checked = flexos.ok() ? check_flexos_profile(flexos.value(), flexos_path) : flexos.status();
+  if (!flexos_checked) {
+    std::cerr << "exoctl_bench: " << flexos_checked.message() << "\n";
+    return kExitConfig;
+  }
+
+  const auto progress = [&](const std::string& stage) {
+    if (!args.json) std::cerr << "exoctl_bench: " << stage << "\n";
+  };
   Plan plan;
   plan.profile = &profile.value();
+  plan.flexos_profile = &flexos.value();
   plan.algo = config->algo;
   plan.quick = args.quick;
   plan.runs = results.runs;
   plan.exoctl = exoctl_beside_self();
   plan.protocol = "scripts/protocols/hpulse-session1.protocol";
-  measure(plan, &results, [&](const std::string& stage) {
-    if (!args.json) std::cerr << "exoctl_bench: " << stage << "\n";
-  });
+  measure(plan, &results, progress);
+  if (args.rt) {
+    RealtimePlan rt;
+    rt.flexos_profile = &flexos.value();
+    rt.quick = args.quick;
+    rt.runs = args.rt_runs > 0 ? args.rt_runs : kRtRuns;
+    results.rt_runs = rt.runs;
+    measure_realtime(rt, &results, progress);
+  }
   results.load_end = load_average();
   results.notes = breakdown_notes(results);
   if (args.json)

@@ -1,9 +1,13 @@
 #pragma once
 /// \file
-/// The H-PULSE device and simulator configured from a profile the way exoctl's
-/// composition root (src/app/main.cpp, run_console) does it, and the benchmark's
-/// scenario: both arms swinging on a sine, the device in adaptive mode.
+/// The benchmark's rigs and scenario. A rig is a device and its simulator configured
+/// from a profile the way exoctl's composition root (src/app/main.cpp, run_console)
+/// does it: HpulseRig for H-PULSE alone, make_configured_rig for the device the
+/// profile names. The scenario: both arms swinging on a sine, the device enabled in
+/// adaptive mode; on Flexos after an IMU calibration, as a session starts.
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "runtime/control_loop.hpp"
 #include "runtime/rig_config.hpp"
@@ -43,10 +47,34 @@ struct HpulseRig {
   void apply_scenario(const Scenario& scenario);
 };
 
+/// The device `profile.device` names ("hpulse" or "flexos") and its simulator, made by
+/// make_simulated_rig and configured from the profile, as the program does.
+Result<std::unique_ptr<SimulatedRig>> make_configured_rig(const Profile& profile, uint64_t seed);
+
 /// The scenario as loop commands due at tick 0 (sine first, then the mode).
 LoopCommand sine_command(const Scenario& scenario);
 LoopCommand adaptive_mode_command();
 LoopCommand enable_command();
+/// Flexos: an IMU calibration over the profile's `calibration.seconds`.
+LoopCommand calibrate_imu_command();
+
+/// Tick at which the scenario starts (the sine, the enable, the mode): 0 on H-PULSE;
+/// on Flexos after the calibration that starts at tick 0 (`calibration.seconds`) and a
+/// pause, the subject standing still, upright, arms down meanwhile (as the simulator
+/// starts).
+uint64_t scenario_start_tick(const Profile& profile);
+/// The scenario's commands with their apply ticks, in order: on Flexos the
+/// calibration at tick 0, then (both devices) sine, enable and adaptive mode at
+/// scenario_start_tick().
+std::vector<LoopCommand> scenario_commands(const Profile& profile, const Scenario& scenario);
+/// Applies a command without a loop or supervisor, where the loop sends it: the
+/// simulator's commands (kSim*) to the backend, the others to the device.
+void apply_directly(const LoopCommand& command, Device* device, Hal* hal);
+
+/// The sample fields `telemetry start` writes by default for the profile's device
+/// (commands/cmd_telemetry.cpp): kHpulseSampleFields, or kFlexosSampleFields with
+/// level_cmd.
+uint32_t device_sample_fields(const Profile& profile);
 
 /// Loop options of `exoctl --fast` (main.cpp): simulated clock, catch-up policy, no
 /// SCHED_FIFO, no mlockall.

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "exo/version.hpp"
 #include "runtime/control_loop.hpp"
@@ -52,9 +53,26 @@ class EmptyHal final : public Hal {
   void release_emergency_stop() noexcept override {}
 };
 
-/// One timed run of a configured device and backend (see time_fast_loop).
+/// Why the loop's device is not assisting as the scenario has it ("" when it is).
+std::string not_assisting(const LoopStatus& status, const Profile& profile) {
+  if (status.safety.state != SafetyState::kEnabled)
+    return "after the warm-up the supervisor's state is " + std::string(safety_state_name(status.safety.state)) +
+           ", not enabled";
+  if (status.sample.mode != Mode::kAdaptive) return "after the warm-up the device is not in adaptive mode";
+  if (profile.device != "flexos") return "";
+  if (!status.sample.flexos.calibrated)
+    return std::string("the IMU calibration failed: ") + status.sample.flexos.calibration_result.data();
+  for (const ArmSample& arm : status.sample.arm)
+    if (!arm.enabled) return "after the warm-up a Flexos motor is off";
+  return "";
+}
+
+/// One timed run of a configured device and backend (see time_fast_loop); `commands`
+/// are queued before the start, `fields` is the stream's field mask; `check` (the
+/// real devices): the device must be assisting after the warm-up.
 LoopRun run_loop(Device& device, Hal& hal, const ParamTable& params, const Profile& profile,
-                 const Scenario& scenario, uint64_t ticks, const std::string& telemetry_path) {
+                 const std::vector<LoopCommand>& commands, uint32_t fields, uint64_t seed, bool check,
+                 uint64_t ticks, const std::string& telemetry_path) {
   LoopRun run;
   const LoopOptions options = fast_loop_options(profile);
   const uint64_t warmup_ticks = kWarmupRings * options.ring_capacity;
@@ -69,7 +87,7 @@ LoopRun run_loop(Device& device, Hal& hal, const ParamTable& params, const Profi
     }
     StreamConfig config;
     config.rate_Hz = options.rate_Hz;
-    config.fields = kHpulseSampleFields;
+    config.fields = fields;
     RecordingHeader header;
     header.version = kVersion;
     header.device = device.name();
@@ -77,23 +95,27 @@ LoopRun run_loop(Device& device, Hal& hal, const ParamTable& params, const Profi
     header.rate_Hz = config.rate_Hz;
     header.fields = config.fields;
     header.profile = &profile;
-    header.seed = scenario.seed;
+    header.seed = seed;
     loop.want_samples(true);
     if (writer.add_stream(std::move(file.value()), config, encode_header(header)) == 0) {
       run.error = "telemetry stream refused";
       return run;
     }
   }
-  loop.enqueue(sine_command(scenario));
-  loop.enqueue(enable_command());
-  loop.enqueue(adaptive_mode_command());
+  for (const LoopCommand& command : commands) {
+    if (!loop.enqueue(command)) {
+      run.error = "command queue full";
+      return run;
+    }
+  }
 
   const std::set<long> before_writer = thread_ids();
   writer.start();
   const std::set<long> before_loop = thread_ids();
   loop.start();
   const long writer_tid = new_thread(before_writer, before_loop);
-  const long loop_tid = new_thread(before_loop, thread_ids());
+  // The loop starts its watchdog's thread too: find its own by name.
+  const long loop_tid = thread_named(thread_ids(), kLoopThreadName);
   loop.set_horizon(warmup_ticks);
   loop.wait_completed(warmup_ticks);
   // The writer has written `samples` sample lines (and the header); window records
@@ -106,20 +128,25 @@ LoopRun run_loop(Device& device, Hal& hal, const ParamTable& params, const Profi
     }
   };
   wait_for_writer(warmup_ticks);
-
-  const SchedTimes loop_start = sched_times(loop_tid);
-  const SchedTimes writer_start = sched_times(writer_tid);
-  const double start_s = now_s();
-  loop.set_horizon(warmup_ticks + ticks);
-  loop.wait_completed(warmup_ticks + ticks);
-  run.loop_thread = minus(sched_times(loop_tid), loop_start);
-  wait_for_writer(warmup_ticks + ticks);
-  run.writer_thread = minus(sched_times(writer_tid), writer_start);
+  if (check) run.error = not_assisting(loop.status(), profile);
+  const bool timed = run.error.empty();
+  double start_s = 0;
+  if (timed) {
+    const SchedTimes loop_start = sched_times(loop_tid);
+    const SchedTimes writer_start = sched_times(writer_tid);
+    start_s = now_s();
+    loop.set_horizon(warmup_ticks + ticks);
+    loop.wait_completed(warmup_ticks + ticks);
+    run.loop_thread = minus(sched_times(loop_tid), loop_start);
+    wait_for_writer(warmup_ticks + ticks);
+    run.writer_thread = minus(sched_times(writer_tid), writer_start);
+  }
   loop.stop();
   writer.stop();
-  run.seconds = now_s() - start_s;
-
-  if (loop.completed() < warmup_ticks + ticks) run.error = "the loop stopped early";
+  if (timed) {
+    run.seconds = now_s() - start_s;
+    if (loop.completed() < warmup_ticks + ticks) run.error = "the loop stopped early";
+  }
   run.dropped = loop.dropped().load();
   if (telemetry) {
     const StreamInfo stream = writer.list().front();
@@ -136,20 +163,22 @@ LoopRun run_loop(Device& device, Hal& hal, const ParamTable& params, const Profi
 
 LoopRun time_fast_loop(const Profile& profile, const Scenario& scenario, uint64_t ticks,
                        const std::string& telemetry_path) {
-  HpulseRig rig(scenario.seed);
-  if (Status s = rig.configure(profile); !s) {
+  Result<std::unique_ptr<SimulatedRig>> rig = make_configured_rig(profile, scenario.seed);
+  if (!rig.ok()) {
     LoopRun failed;
-    failed.error = s.message();
+    failed.error = rig.status().message();
     return failed;
   }
-  return run_loop(rig.device, rig.hal, rig.params, profile, scenario, ticks, telemetry_path);
+  SimulatedRig& r = *rig.value();
+  return run_loop(*r.device, *r.hal, r.params, profile, scenario_commands(profile, scenario),
+                  device_sample_fields(profile), scenario.seed, true, ticks, telemetry_path);
 }
 
 LoopRun time_empty_loop(const Profile& profile, uint64_t ticks) {
   EmptyDevice device;
   EmptyHal hal;
   const ParamTable params;
-  return run_loop(device, hal, params, profile, Scenario{}, ticks, "");
+  return run_loop(device, hal, params, profile, {}, 0, Scenario{}.seed, false, ticks, "");
 }
 
 }  // namespace exo::bench

@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// Figure 2: the real ControlLoop on its simulated clock (`exoctl --fast`), with the
-/// TelemetryWriter running as in exoctl, telemetry off or one full-rate sample stream
-/// (every tick, every H-PULSE field) to a file; and, for the breakdown, the same loop around a
-/// device and a backend that do nothing.
+/// Figure 4: the real ControlLoop on its simulated clock (`exoctl --fast`), supervised,
+/// with the TelemetryWriter running as in exoctl, telemetry off or one full-rate
+/// sample stream (every tick, the device's default fields) to a file; and, for the
+/// breakdown, the same loop around a device and a backend that do nothing.
 #include <cstdint>
 #include <string>
 
@@ -23,11 +23,13 @@ struct LoopRun {
   std::string error;             ///< why the run failed ("" when it worked)
 };
 
-/// The H-PULSE device and simulator running the scenario. Runs a warm-up of two ring
-/// capacities of ticks untimed (with telemetry: until the writer has written it), then
-/// `ticks` ticks timed up to the writer's stop (it drains the ring and flushes).
-/// `telemetry_path` empty: no stream; otherwise a file stream there (removed
-/// afterwards).
+/// The device the profile names and its simulator (make_configured_rig) running the
+/// scenario (scenario_commands: on Flexos the IMU calibration first). Runs a warm-up
+/// of two ring capacities of ticks untimed (with telemetry: until the writer has
+/// written it), checks that the device is then assisting (the supervisor enabled, the
+/// adaptive mode; on Flexos both motors on; else an error), then times `ticks` ticks
+/// up to the writer's stop (it drains the ring and flushes). `telemetry_path` empty:
+/// no stream; otherwise a file stream there (removed afterwards).
 LoopRun time_fast_loop(const Profile& profile, const Scenario& scenario, uint64_t ticks,
                        const std::string& telemetry_path);
 

@@ -90,6 +90,11 @@ class Run {
         sink_path_(temp_path("_sink.ndjson")),
         samples_(make_samples(kEncoderSamples, scenario_.seed)),
         trace_(make_trace(kReplayDuration_s, kReplayRate_Hz, scenario_.seed)) {
+    if (plan.flexos_profile == nullptr)
+      flexos_error_ = "no Flexos profile";
+    else if (plan.flexos_profile->device != "flexos")
+      flexos_error_ = plan.flexos_profile->source + ": the profile is for '" + plan.flexos_profile->device +
+                      "', not 'flexos'";
     round_trip_ = check_round_trip(samples_);
     csv_error_ = write_csv(trace_, csv_path_);
     std::error_code ec;
@@ -126,6 +131,7 @@ class Run {
         calibrate([&](uint64_t n) { return loop_seconds(time_empty_loop(p, n)); }, 1 << 16, t.part_s);
     sizes_["loop_telemetry_ticks"] = calibrate(
         [&](uint64_t n) { return loop_seconds(time_fast_loop(p, s, n, telemetry_path_)); }, 1 << 14, t.main_s);
+    if (flexos_error_.empty()) calibrate_flexos(t);
     if (round_trip_.empty()) {
       sizes_["encoder_records"] =
           calibrate([&](uint64_t n) { return time_encoder(samples_, n).wall_s; }, 1 << 12, t.encoder_s);
@@ -160,6 +166,7 @@ class Run {
     loops(kernel_ns);
     add_step("device_update", time_device_update(profile_, scenario_, parts), parts);
     add_step("sim_read_write", time_sim(profile_, scenario_, parts), parts);
+    if (flexos_error_.empty()) flexos_repetition();
     // Figure 3, and the file sink part of telemetry.
     if (round_trip_.empty()) {
       const double ours = add_rate("encoder", time_encoder(samples_, sizes_["encoder_records"]),
@@ -224,6 +231,16 @@ class Run {
     abort({"loop_steps_per_s", "loop_telemetry_steps_per_s", "fast_vs_kernel.hpulse", "fast_telemetry_vs_off",
            "loop_thread_cpu_ns_per_step", "empty_loop_thread_cpu_ns_per_step", "writer_thread_cpu_ns_per_record"},
           loop_error_);
+    abort({"flexos_kernel_ns_per_step", "flexos_kernel_steps_per_s", "flexos_kernel_cpu_ns_per_step",
+           "flexos_device_step_ns", "flexos_device_step_cpu_ns", "flexos_control_step_vs_kernel",
+           "flexos_device_fill_ns", "flexos_device_fill_cpu_ns", "flexos_device_update_ns",
+           "flexos_device_update_cpu_ns", "flexos_sim_read_write_ns", "flexos_sim_read_write_cpu_ns"},
+          flexos_error_);
+    abort({"flexos_loop_steps_per_s", "flexos_loop_telemetry_steps_per_s", "fast_vs_kernel.flexos",
+           "fast_telemetry_vs_off.flexos", "flexos_loop_thread_cpu_ns_per_step",
+           "flexos_loop_telemetry_thread_cpu_ns_per_step", "flexos_writer_thread_cpu_ns_per_record",
+           "flexos_telemetry_bytes_per_record"},
+          flexos_error_.empty() ? flexos_loop_error_ : flexos_error_);
     abort({"encoder_records_per_s", "nlohmann_records_per_s", "encoder_vs_nlohmann"}, round_trip_);
     abort({"file_sink_ns", "file_sink_cpu_ns"}, sink_error_);
     abort({"replay_hour_csv_s", "replay_hour_csv_cpu_s"}, csv_error_);
@@ -288,6 +305,72 @@ class Run {
     sizes_["loop_dropped"] += off.dropped + empty.dropped + on.dropped;
   }
 
+  /// Work sizes of the Flexos figures (the same targets as H-PULSE's).
+  void calibrate_flexos(const Targets& t) {
+    const Profile& p = *plan_.flexos_profile;
+    const Scenario& s = scenario_;
+    sizes_["flexos_kernel_steps"] =
+        calibrate([&](uint64_t n) { return time_flexos_kernel(p, s, n).wall_s; }, 1 << 14, t.main_s);
+    sizes_["flexos_device_steps"] =
+        calibrate([&](uint64_t n) { return time_device_step(p, s, n).wall_s; }, 1 << 12, t.main_s);
+    sizes_["flexos_part_steps"] =
+        calibrate([&](uint64_t n) { return time_device_update(p, s, n).wall_s; }, 1 << 12, t.part_s);
+    const auto loop_seconds = [&](const LoopRun& run) {
+      if (!run.error.empty()) flexos_loop_error_ = run.error;
+      return run.error.empty() ? run.seconds : kFailed_s;
+    };
+    sizes_["flexos_loop_ticks"] =
+        calibrate([&](uint64_t n) { return loop_seconds(time_fast_loop(p, s, n, "")); }, 1 << 14, t.main_s);
+    sizes_["flexos_loop_telemetry_ticks"] = calibrate(
+        [&](uint64_t n) { return loop_seconds(time_fast_loop(p, s, n, telemetry_path_)); }, 1 << 12, t.main_s);
+  }
+
+  /// Figure 4 for Flexos, side by side: its kernel, device step (and fill), the loops,
+  /// then the parts.
+  void flexos_repetition() {
+    const Profile& p = *plan_.flexos_profile;
+    const uint64_t kernel_steps = sizes_["flexos_kernel_steps"];
+    const Timing kernel = time_flexos_kernel(p, scenario_, kernel_steps);
+    const double kernel_ns = per(kernel.wall_s * 1e9, kernel_steps);
+    add("flexos_kernel_ns_per_step", "ns/step", kernel_ns);
+    add("flexos_kernel_steps_per_s", "steps/s", 1e9 / kernel_ns);
+    add("flexos_kernel_cpu_ns_per_step", "ns/step", per(kernel.cpu_s * 1e9, kernel_steps));
+    const uint64_t device_steps = sizes_["flexos_device_steps"];
+    const double device_ns = add_step("flexos_device_step", time_device_step(p, scenario_, device_steps), device_steps);
+    add("flexos_control_step_vs_kernel", "1", kernel_ns / device_ns);
+    const uint64_t parts = sizes_["flexos_part_steps"];
+    add_step("flexos_device_fill", time_device_fill(p, scenario_, parts), parts);
+    flexos_loops(p, kernel_ns);
+    add_step("flexos_device_update", time_device_update(p, scenario_, parts), parts);
+    add_step("flexos_sim_read_write", time_sim(p, scenario_, parts), parts);
+  }
+
+  void flexos_loops(const Profile& p, double kernel_ns) {
+    if (!flexos_loop_error_.empty()) return;
+    const uint64_t off_ticks = sizes_["flexos_loop_ticks"];
+    const uint64_t on_ticks = sizes_["flexos_loop_telemetry_ticks"];
+    const LoopRun off = time_fast_loop(p, scenario_, off_ticks, "");
+    const LoopRun on = time_fast_loop(p, scenario_, on_ticks, telemetry_path_);
+    for (const LoopRun* run : {&off, &on}) {
+      if (!run->error.empty()) {
+        flexos_loop_error_ = run->error;
+        return;
+      }
+    }
+    const double off_sps = static_cast<double>(off_ticks) / off.seconds;
+    const double on_sps = static_cast<double>(on_ticks) / on.seconds;
+    add("flexos_loop_steps_per_s", "steps/s", off_sps);
+    add("flexos_loop_telemetry_steps_per_s", "steps/s", on_sps);
+    add("fast_vs_kernel.flexos", "1", off_sps * kernel_ns / 1e9);
+    add("fast_telemetry_vs_off.flexos", "1", on_sps / off_sps);
+    add("flexos_loop_thread_cpu_ns_per_step", "ns/step", per(off.loop_thread.on_cpu_ns, off_ticks));
+    add("flexos_loop_telemetry_thread_cpu_ns_per_step", "ns/step", per(on.loop_thread.on_cpu_ns, on_ticks));
+    add("flexos_writer_thread_cpu_ns_per_record", "ns/record", per(on.writer_thread.on_cpu_ns, on_ticks));
+    if (on.records_written > 0)
+      add("flexos_telemetry_bytes_per_record", "bytes", per(static_cast<double>(on.file_bytes), on.records_written));
+    sizes_["loop_dropped"] += off.dropped + on.dropped;
+  }
+
   const Plan& plan_;
   const Profile& profile_;
   const Scenario& scenario_;
@@ -297,6 +380,8 @@ class Run {
   const std::vector<Sample> samples_;
   const Trace trace_;
   std::string round_trip_, csv_error_, sink_error_, loop_error_;
+  std::string flexos_error_;       ///< why no Flexos figure can be measured ("" when they can)
+  std::string flexos_loop_error_;  ///< why the Flexos loop figures failed
 };
 
 }  // namespace

@@ -82,6 +82,30 @@ std::vector<std::string> breakdown_notes(const Results& results) {
                     ns(m("nlohmann_cpu_ns")) + ", nlohmann dump() alone of objects built beforehand " +
                     ns(m("nlohmann_dump_only_cpu_ns")) + ".");
   }
+  if (results.rt_runs > 0) {
+    const double p50 = m("loop_vs_cyclictest.p50_ratio"), p99 = m("loop_vs_cyclictest.p99_ratio");
+    if (std::isfinite(p50) && std::isfinite(p99))
+      notes.push_back(std::string(p50 <= 1.1 && p99 <= 1.1 ? "" : "loop_vs_cyclictest missed its goal (<= 1.1). ") +
+                      "Wake-up latency, loop / cyclictest, per repetition (the loop's histogram and cyclictest's "
+                      "-h histogram, both 1 us buckets): p50 " + significant(m("rt.loop_p50_us")) + " / " +
+                      significant(m("rt.cyclictest_p50_us")) + " us, p99 " + significant(m("rt.loop_p99_us")) +
+                      " / " + significant(m("rt.cyclictest_p99_us")) + " us at the median; " +
+                      std::to_string(size(results, "rt_loop_wakeups")) + " loop and " +
+                      std::to_string(size(results, "rt_cyclictest_wakeups")) +
+                      " cyclictest wake-ups in all. On a shared 2-core virtual machine both tails follow the "
+                      "host: a ratio near 1 at the median, tails that swing between repetitions either way.");
+    const double p999 = m("command_latency_ticks.p999");
+    if (std::isfinite(p999))
+      notes.push_back(std::string(p999 <= 1 ? "" : "command_latency_ticks.p999 missed its goal (<= 1 tick). ") +
+                      "Command latency: " + std::to_string(size(results, "rt_commands")) +
+                      " commands queued by a console thread during the side-by-side runs (" +
+                      std::to_string(size(results, "rt_commands_refused")) +
+                      " refused by a full queue), ticks from the tick at which one was queued to the tick that "
+                      "applied it. The loop drains the queue every tick, so the excess over 1 is periods the loop "
+                      "skipped after waking a period or more late (" +
+                      significant(m("rt.loop_skipped_periods")) + " skipped per run at the median): they count, as "
+                      "the command waited that long.");
+  }
   notes.push_back("Replay: " + std::to_string(size(results, "replay_samples")) + " samples per arm, " +
                   std::to_string(size(results, "replay_windows")) + " window records, CPU " +
                   significant(m("replay_hour_cpu_s")) + " s; from CSV (" +

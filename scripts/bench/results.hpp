@@ -27,7 +27,8 @@ struct Results {
   std::string build;  ///< build_description()
   std::string load_start, load_end;  ///< load averages before and after the measurements
   std::vector<std::string> commands;
-  int runs = 0;
+  int runs = 0;     ///< repetitions of the fast-mode, encoder and replay figures
+  int rt_runs = 0;  ///< repetitions of the real-time figures (0: not measured, --no-rt)
   bool quick = false;
   std::string profile_source;
   std::string temp_dir, temp_fs;  ///< where the temporary files went, and its file system

@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "scripts/bench/bench_stats.hpp"
+#include "scripts/bench/flexos_kernel.hpp"
 #include "scripts/bench/plant_kernel.hpp"
 
 namespace exo::bench {
@@ -28,32 +30,49 @@ class CountingSink final : public RecordSink {
 /// A rig configured and running the scenario; the profile was checked before, so a
 /// failure here is a broken benchmark.
 struct Prepared {
-  HpulseRig rig;
+  std::unique_ptr<SimulatedRig> rig;
+  Device* device = nullptr;
+  Hal* hal = nullptr;
+  double dt_s = 0;
   CountingSink sink;
   uint64_t tick = 0;
+  ActuatorCommand last_command;
+  std::vector<LoopCommand> commands;  ///< the scenario, applied in warm_up() at their ticks
+  size_t next_command = 0;
 
-  Prepared(const Profile& profile, const Scenario& scenario) : rig(scenario.seed) {
-    if (Status s = rig.configure(profile); !s) {
-      std::fprintf(stderr, "exoctl_bench: %s\n", s.message().c_str());
+  Prepared(const Profile& profile, const Scenario& scenario) : commands(scenario_commands(profile, scenario)) {
+    Result<std::unique_ptr<SimulatedRig>> made = make_configured_rig(profile, scenario.seed);
+    if (!made.ok()) {
+      std::fprintf(stderr, "exoctl_bench: %s\n", made.status().message().c_str());
       std::exit(1);
     }
-    rig.apply_scenario(scenario);
+    rig = std::move(made.value());
+    device = rig->device.get();
+    hal = rig->hal.get();
+    dt_s = 1.0 / profile.value("loop.rate_Hz");
   }
 
-  /// One loop body without the loop: read, update, write. Returns the first arm's target.
+  /// One loop body without the loop: read, update, write. Returns the first arm's
+  /// actuator command (spindle target, mm, or motor torque, N·m).
   double step() {
-    Hal& hal = rig.hal;
-    Device& device = rig.device;
     SensorFrame frame;
-    hal.read(&frame);
-    const ActuatorCommand command = device.update(frame, tick++, rig.dt_s, sink);
-    hal.write(command);
-    return command.arm[0].spindle_target_mm;
+    hal->read(&frame);
+    last_command = device->update(frame, tick++, dt_s, sink);
+    hal->write(last_command);
+    return last_command.arm[0].spindle_target_mm + last_command.arm[0].motor_torque_Nm;
   }
 
   void warm_up() {
     double sum = 0;
-    for (uint64_t i = 0; i < kWarmupTicks; ++i) sum += step();
+    for (uint64_t i = 0; i < kWarmupTicks; ++i) {
+      for (; next_command < commands.size() && commands[next_command].apply_tick <= tick; ++next_command)
+        apply_directly(commands[next_command], device, hal);
+      sum += step();
+    }
+    if (next_command < commands.size()) {
+      std::fprintf(stderr, "exoctl_bench: the scenario does not fit in the warm-up\n");
+      std::exit(1);
+    }
     escape(sum);
   }
 };
@@ -62,6 +81,14 @@ struct Prepared {
 
 Timing time_kernel(const Profile& profile, const Scenario& scenario, uint64_t steps) {
   PlantKernel kernel(profile, scenario);
+  escape(kernel.run(kWarmupTicks));
+  const Stopwatch watch;
+  escape(kernel.run(steps));
+  return watch.elapsed();
+}
+
+Timing time_flexos_kernel(const Profile& profile, const Scenario& scenario, uint64_t steps) {
+  FlexosKernel kernel(profile, scenario);
   escape(kernel.run(kWarmupTicks));
   const Stopwatch watch;
   escape(kernel.run(steps));
@@ -84,16 +111,16 @@ Timing time_device_update(const Profile& profile, const Scenario& scenario, uint
   prepared.warm_up();
   std::vector<SensorFrame> frames(kRecordedFrames);
   for (SensorFrame& frame : frames) {
-    prepared.rig.hal.read(&frame);
-    prepared.rig.hal.write(ActuatorCommand{});
+    prepared.hal->read(&frame);
+    prepared.hal->write(prepared.last_command);
   }
-  Device& device = prepared.rig.device;
+  Device& device = *prepared.device;
   uint64_t tick = prepared.tick;
   double sum = 0;
   const Stopwatch watch;
   for (uint64_t i = 0; i < steps; ++i, ++tick) {
-    const ActuatorCommand command = device.update(frames[i % kRecordedFrames], tick, prepared.rig.dt_s, prepared.sink);
-    sum += command.arm[0].spindle_target_mm;
+    const ActuatorCommand command = device.update(frames[i % kRecordedFrames], tick, prepared.dt_s, prepared.sink);
+    sum += command.arm[0].spindle_target_mm + command.arm[0].motor_torque_Nm;
   }
   const Timing elapsed = watch.elapsed();
   escape(sum);
@@ -103,17 +130,15 @@ Timing time_device_update(const Profile& profile, const Scenario& scenario, uint
 Timing time_sim(const Profile& profile, const Scenario& scenario, uint64_t steps) {
   Prepared prepared(profile, scenario);
   prepared.warm_up();
-  Hal& hal = prepared.rig.hal;
-  ActuatorCommand command;
+  Hal& hal = *prepared.hal;
+  const ActuatorCommand command = prepared.last_command;
   SensorFrame frame;
-  hal.read(&frame);
-  for (size_t i = 0; i < command.arm.size(); ++i) command.arm[i] = {frame.arm[i].spindle_mm, true};
   double sum = 0;
   const Stopwatch watch;
   for (uint64_t i = 0; i < steps; ++i) {
     hal.read(&frame);
     hal.write(command);
-    sum += frame.arm[0].theta_deg;
+    sum += frame.arm[0].theta_deg + frame.arm[0].imu_q_deg;
   }
   const Timing elapsed = watch.elapsed();
   escape(sum);
@@ -123,13 +148,13 @@ Timing time_sim(const Profile& profile, const Scenario& scenario, uint64_t steps
 Timing time_device_fill(const Profile& profile, const Scenario& scenario, uint64_t steps) {
   Prepared prepared(profile, scenario);
   prepared.warm_up();
-  const Device& device = prepared.rig.device;
+  const Device& device = *prepared.device;
   Sample sample;
   double sum = 0;
   const Stopwatch watch;
   for (uint64_t i = 0; i < steps; ++i) {
     device.fill(&sample);
-    sum += sample.arm[0].tau_Nm;
+    sum += sample.arm[0].tau_Nm + sample.arm[0].tau_m_Nm;
   }
   const Timing elapsed = watch.elapsed();
   escape(sum);

@@ -24,6 +24,18 @@ SchedTimes sched_times(long tid) {
   return times;
 }
 
+long thread_named(const std::set<long>& ids, const std::string& name) {
+  long found = 0;
+  for (long id : ids) {
+    std::ifstream file("/proc/self/task/" + std::to_string(id) + "/comm");
+    std::string comm;
+    if (!std::getline(file, comm) || comm != name) continue;
+    if (found != 0) return 0;
+    found = id;
+  }
+  return found;
+}
+
 long new_thread(const std::set<long>& before, const std::set<long>& after) {
   long found = 0;
   for (long id : after) {
