@@ -2,7 +2,8 @@
 # Measures the performance figures of performance.md: installs what is missing
 # (setup.sh), builds (build.sh), runs build/exoctl_bench and prints its table, or with
 # --json one JSON object on stdout (everything else goes to stderr).
-# Usage: scripts/bench.sh [--json] [--quick]
+# Usage: scripts/bench.sh [--json] [--json-to PATH] [--quick]
+#   --json-to PATH  also write the JSON object of the same run to PATH
 #   --quick  shorter measurements, 3 repetitions (5 of the real-time ones): a smoke run of
 #            about two minutes; the full run takes about 20 (the real-time figures need
 #            root for SCHED_FIFO and mlockall, and cyclictest from rt-tests)
@@ -11,15 +12,25 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${EXO_BENCH_BUILD_DIR:-$root/build}
 bench_args=()
-for arg in "$@"; do
+while [ $# -gt 0 ]; do
+  arg=$1
+  shift
   case "$arg" in
     --json | --quick) bench_args+=("$arg") ;;
+    --json-to)
+      if [ $# -eq 0 ]; then
+        echo "bench.sh: --json-to needs a path" >&2
+        exit 64
+      fi
+      bench_args+=(--json-to "$1")
+      shift
+      ;;
     -h | --help)
-      sed -n 's/^# \{0,1\}//;2,9p' "$0"
+      sed -n 's/^# \{0,1\}//;2,10p' "$0"
       exit 0
       ;;
     *)
-      echo "bench.sh: unknown option '$arg' (--json, --quick)" >&2
+      echo "bench.sh: unknown option '$arg' (--json, --json-to PATH, --quick)" >&2
       exit 64
       ;;
   esac

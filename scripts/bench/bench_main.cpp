@@ -2,10 +2,12 @@
 // against a reference measured side by side in the same run, with medians over
 // interleaved repetitions. Prints; never asserts.
 //
-// Usage: exoctl_bench [--json] [--quick] [--runs N] [--rt-runs N] [--profile PATH]
-//                     [--flexos-profile PATH] [--no-rt] [--command TEXT]...
+// Usage: exoctl_bench [--json] [--json-to PATH] [--quick] [--runs N] [--rt-runs N]
+//                     [--profile PATH] [--flexos-profile PATH] [--no-rt] [--command TEXT]...
+// --json-to also writes the JSON object of the same run to PATH, beside the table.
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -23,6 +25,7 @@ using namespace exo;
 using namespace exo::bench;
 
 constexpr int kExitUsage = 64;
+constexpr int kExitCantCreate = 73;
 constexpr int kExitConfig = 78;
 constexpr int kFullRuns = 7;
 constexpr int kQuickRuns = 3;
@@ -31,6 +34,7 @@ constexpr long kMaxRuns = 1000;
 
 struct Args {
   bool json = false;
+  std::string json_to;  ///< "": no JSON file
   bool quick = false;
   int runs = 0;     ///< 0: kFullRuns, or kQuickRuns with --quick
   int rt_runs = 0;  ///< 0: kRtRuns
@@ -48,6 +52,8 @@ bool parse_args(int argc, char** argv, Args* args) {
       args->json = true;
     } else if (arg == "--quick") {
       args->quick = true;
+    } else if (arg == "--json-to" && has_value) {
+      args->json_to = argv[++i];
     } else if (arg == "--no-rt") {
       args->rt = false;
     } else if ((arg == "--runs" || arg == "--rt-runs") && has_value) {
@@ -66,7 +72,7 @@ bool parse_args(int argc, char** argv, Args* args) {
       args->commands.emplace_back(argv[++i]);
     } else {
       std::cerr << "exoctl_bench: unknown or incomplete option '" << arg
-                << "' (--json, --quick, --runs N, --rt-runs N, --no-rt, --profile PATH,"
+                << "' (--json, --json-to PATH, --quick, --runs N, --rt-runs N, --no-rt, --profile PATH,"
                    " --flexos-profile PATH, --command TEXT)\n";
       return false;
     }
@@ -162,6 +168,14 @@ int main(int argc, char** argv) {
   }
   results.load_end = load_average();
   results.notes = breakdown_notes(results);
+  if (!args.json_to.empty()) {
+    std::ofstream file(args.json_to);
+    print_json(results, file);
+    if (!file.flush()) {
+      std::cerr << "exoctl_bench: " << args.json_to << ": cannot write\n";
+      return kExitCantCreate;
+    }
+  }
   if (args.json)
     print_json(results, std::cout);
   else
