@@ -199,7 +199,9 @@ TEST(FlexosClosedLoop, CalibrationWhileTheArmMovesIsRefusedAndKeepsThePreviousOn
   loop->run_for(1.1);
   const std::vector<EventRecord> events = loop->calibrations();
   ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(label(events[1]), "moving");
+  EXPECT_EQ(label(events[1]).rfind("moving: ", 0), 0u) << label(events[1]);
+  EXPECT_NE(label(events[1]).find(" arm IMU "), std::string::npos) << label(events[1]);
+  EXPECT_NE(label(events[1]).find(" deg/s beyond 5.0 deg/s"), std::string::npos) << label(events[1]);
   const FlexosStatus& after = loop->samples.back().flexos;
   EXPECT_TRUE(after.calibrated);
   EXPECT_EQ(after.trunk_offset_deg, before.trunk_offset_deg);
@@ -212,7 +214,7 @@ TEST(FlexosClosedLoop, CalibrationWhileMovingFromTheStartLeavesEnableRefused) {
   loop->apply(calibrate(1.0));
   loop->run_for(1.1);
   ASSERT_EQ(loop->calibrations().size(), 1u);
-  EXPECT_EQ(label(loop->calibrations()[0]), "moving");
+  EXPECT_EQ(label(loop->calibrations()[0]).rfind("moving: ", 0), 0u) << label(loop->calibrations()[0]);
   loop->apply(enable(true));
   loop->run_for(0.1);
   EXPECT_FALSE(loop->device.enabled());

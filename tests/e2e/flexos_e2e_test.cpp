@@ -141,5 +141,24 @@ TEST(FlexosConsole, CalibrationGoesIntoProfileSaveAndTheRecordingHeader) {
   }
 }
 
+TEST(FlexosConsole, ASubjectStandingStillCalibratesEveryTimeAsTheProtocolAsksIt) {
+  // The shipped protocol's sequence per subject (stand, calibrate, work), twelve times
+  // for several seeds: a still subject's sway and gyro noise must not read as moving.
+  std::string session = "sim task rest --seconds 60\nwait 60\n";
+  for (int subject = 0; subject < 12; ++subject) session += "stand 5\ncalibrate imu\nsim task A --seconds 20\nwait 20\n";
+  ScratchDir dir;
+  for (const char* seed : {"1", "2", "3", "4"}) {
+    SCOPED_TRACE(seed);
+    const RunResult run = run_exoctl(dir, {"--device", "flexos", "--fast", "--seed", seed}, session);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    const std::string said = run.out + run.err;
+    size_t accepted = 0;
+    for (size_t at = said.find("calibration ok"); at != std::string::npos; at = said.find("calibration ok", at + 1))
+      ++accepted;
+    EXPECT_EQ(accepted, 12u) << said;
+    EXPECT_EQ(said.find("refused"), std::string::npos) << said;
+  }
+}
+
 }  // namespace
 }  // namespace exo::testing

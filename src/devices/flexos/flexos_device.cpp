@@ -87,7 +87,7 @@ void FlexosDevice::run_calibration(const SensorFrame& in, uint64_t tick, RecordS
     calibration_.start(calibration_request_ticks_);
     calibration_request_ticks_ = 0;
   }
-  if (calibration_.push(in, config_.calibration)) push_calibration_event(tick, records);
+  if (calibration_.push(in, config_.calibration, dt_s_)) push_calibration_event(tick, records);
 }
 
 void FlexosDevice::push_calibration_event(uint64_t tick, RecordSink& records) const noexcept {

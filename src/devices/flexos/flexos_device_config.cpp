@@ -91,6 +91,7 @@ FlexosParamIndices register_flexos_device_params(FlexosDeviceConfig* config, Par
   ImuCalibrationConfig& calibration = config->calibration;
   table->add("calibration.seconds", "s", kLive, &calibration.seconds, owner);
   table->add("calibration.motion_threshold_dps", "deg/s", kLive, &calibration.motion_threshold_dps, owner);
+  table->add("calibration.motion_filter_s", "s", kLive, &calibration.motion_filter_s, owner);
   table->add("calibration.max_trunk_offset_deg", "deg", kLive, &calibration.max_trunk_offset_deg, owner);
   table->add("calibration.max_arm_offset_deg", "deg", kLive, &calibration.max_arm_offset_deg, owner);
   ArmModelConfig& arm = config->arm;
@@ -123,6 +124,7 @@ Status validate_flexos_device_config(const FlexosDeviceConfig& config) {
            validate_levels(config),
            must_be_positive("calibration.seconds", calibration.seconds),
            must_be_positive("calibration.motion_threshold_dps", calibration.motion_threshold_dps),
+           must_not_be_negative("calibration.motion_filter_s", calibration.motion_filter_s),
            must_not_be_negative("calibration.max_trunk_offset_deg", calibration.max_trunk_offset_deg),
            must_not_be_negative("calibration.max_arm_offset_deg", calibration.max_arm_offset_deg),
            config.arm.validate(),

@@ -22,7 +22,8 @@ namespace exo {
 /// IMU calibration constants (`calibration.*`).
 struct ImuCalibrationConfig {
   double seconds = 0;                 ///< default averaging time, s (`calibration.seconds`)
-  double motion_threshold_dps = 0;    ///< largest IMU rate of a still subject, deg/s (`calibration.motion_threshold_dps`)
+  double motion_threshold_dps = 0;    ///< largest low-passed IMU rate of a still subject, deg/s (`calibration.motion_threshold_dps`)
+  double motion_filter_s = 0;         ///< time constant of the rates' first-order low-pass, s (`calibration.motion_filter_s`)
   double max_trunk_offset_deg = 0;    ///< plausibility bound of the back IMU offset, deg (`calibration.max_trunk_offset_deg`)
   double max_arm_offset_deg = 0;      ///< plausibility bound of an arm IMU zero, deg (`calibration.max_arm_offset_deg`)
 };

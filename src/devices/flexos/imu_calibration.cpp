@@ -32,6 +32,21 @@ void offset_reason(std::array<char, kMaxLabelBytes + 1>* label, const char* what
   append(at, end, bound_deg);
 }
 
+/// "moving: <what> <rate> deg/s beyond <bound>".
+void moving_reason(std::array<char, kMaxLabelBytes + 1>* label, const char* what, double rate_dps,
+                   double bound_dps) noexcept {
+  label->fill('\0');
+  char* at = label->data();
+  char* end = label->data() + kMaxLabelBytes;
+  at = append(at, end, "moving: ");
+  at = append(at, end, what);
+  at = append(at, end, " ");
+  at = append(at, end, rate_dps);
+  at = append(at, end, " deg/s beyond ");
+  at = append(at, end, bound_dps);
+  append(at, end, " deg/s");
+}
+
 }  // namespace
 
 void ImuCalibration::start(uint64_t ticks) noexcept {
@@ -40,6 +55,7 @@ void ImuCalibration::start(uint64_t ticks) noexcept {
   count_ = 0;
   trunk_sum_deg_ = 0;
   arm_sum_deg_.fill(0);
+  filtered_rate_dps_.fill(0);
 }
 
 void ImuCalibration::refuse(const char* reason) noexcept { finish(false, reason); }
@@ -65,20 +81,34 @@ void ImuCalibration::finish(bool accepted, const char* reason) noexcept {
   }
 }
 
-bool ImuCalibration::push(const SensorFrame& frame, const ImuCalibrationConfig& config) noexcept {
+bool ImuCalibration::push(const SensorFrame& frame, const ImuCalibrationConfig& config, double dt_s) noexcept {
   if (!running_) return false;
   bool readable = std::isfinite(frame.trunk_deg) && std::isfinite(frame.trunk_rate_dps);
-  double fastest_dps = std::fabs(frame.trunk_rate_dps);
-  for (const ArmSensors& arm : frame.arm) {
-    readable = readable && arm.valid && std::isfinite(arm.imu_q_deg) && std::isfinite(arm.imu_rate_dps);
-    fastest_dps = std::fmax(fastest_dps, std::fabs(arm.imu_rate_dps));
-  }
+  for (const ArmSensors& sensors : frame.arm)
+    readable = readable && sensors.valid && std::isfinite(sensors.imu_q_deg) && std::isfinite(sensors.imu_rate_dps);
   if (!readable) {
     finish(false, "no reading");
     return true;
   }
+  // First-order low-pass, exact for a rate held over the period: y += (1 - e^(-dt/τ))·(x - y).
+  const double gain = config.motion_filter_s > 0 ? -std::expm1(-dt_s / config.motion_filter_s) : 1.0;
+  const std::array<double, 1 + kArmCount> rates_dps = {frame.trunk_rate_dps, frame.arm[0].imu_rate_dps,
+                                                       frame.arm[1].imu_rate_dps};
+  static constexpr std::array<const char*, 1 + kArmCount> kNames = {"back IMU", "left arm IMU", "right arm IMU"};
+  static_assert(index(Arm::kLeft) == 0 && index(Arm::kRight) == 1);
+  double fastest_dps = -1;
+  const char* fastest = kNames[0];
+  for (size_t i = 0; i < rates_dps.size(); ++i) {
+    filtered_rate_dps_[i] += gain * (rates_dps[i] - filtered_rate_dps_[i]);
+    if (std::fabs(filtered_rate_dps_[i]) > fastest_dps) {
+      fastest_dps = std::fabs(filtered_rate_dps_[i]);
+      fastest = kNames[i];
+    }
+  }
   if (fastest_dps > config.motion_threshold_dps) {
-    finish(false, "moving");
+    std::array<char, kMaxLabelBytes + 1> reason{};
+    moving_reason(&reason, fastest, fastest_dps, config.motion_threshold_dps);
+    finish(false, reason.data());
     return true;
   }
   trunk_sum_deg_ += frame.trunk_deg;

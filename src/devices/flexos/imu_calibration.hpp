@@ -3,7 +3,10 @@
 /// Calibration of the three Flexos IMUs while the subject stands still, upright, arms
 /// hanging down: over the averaging time the mean back IMU inclination becomes the
 /// trunk offset and each arm IMU's mean angle its zero (the reading at 0 deg). It is
-/// refused ("moving") as soon as an IMU rate exceeds the motion threshold, refused
+/// refused as soon as an IMU rate, low-passed (first order, time constant
+/// `calibration.motion_filter_s`, starting from 0 deg/s), exceeds the motion threshold
+/// ("moving: left arm IMU 7.2 deg/s beyond 5.0 deg/s", the fastest of the three): the
+/// rate of sway and tremor averages out, a movement does not. Refused
 /// ("no reading") on an invalid or non-finite reading, and refused when an offset
 /// exceeds its plausibility bound ("trunk offset 31.0 deg beyond 15.0",
 /// "left arm offset ..."). A refusal leaves the previous offsets as they were.
@@ -41,8 +44,9 @@ class ImuCalibration {
   void refuse(const char* reason) noexcept;
   /// Adds one cycle's readings while running; returns true when this cycle ended the
   /// calibration (accepted or refused), after which outcome() tells how and, when
-  /// accepted, offsets() holds the new offsets. Real-time safe.
-  bool push(const SensorFrame& frame, const ImuCalibrationConfig& config) noexcept;
+  /// accepted, offsets() holds the new offsets. `dt_s` is the time since the last
+  /// cycle (the loop period). Real-time safe.
+  bool push(const SensorFrame& frame, const ImuCalibrationConfig& config, double dt_s) noexcept;
 
   bool running() const noexcept { return running_; }
   /// True once a calibration was accepted (stays true across later refusals).
@@ -60,6 +64,8 @@ class ImuCalibration {
   uint64_t count_ = 0;
   double trunk_sum_deg_ = 0;
   std::array<double, kArmCount> arm_sum_deg_{};
+  /// The low-passed rates, deg/s: the back IMU's, then each arm's.
+  std::array<double, 1 + kArmCount> filtered_rate_dps_{};
   ImuOffsets offsets_;
   ImuCalibrationOutcome outcome_;
 };
