@@ -38,11 +38,21 @@ class Snapshot {
 
   /// Writer only (one thread). Never waits. Real-time safe.
   void publish(const T& value) noexcept {
-    const std::array<uint64_t, kWords> local = to_words(value);
+    // Word by word straight from the value (no whole copy first: the loop publishes
+    // every tick); the last word is padded with zeros.
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&value);
     const uint64_t sequence = sequence_.load(std::memory_order_relaxed);
     sequence_.store(sequence + 1, std::memory_order_relaxed);
-    for (size_t i = 0; i < kWords; ++i) {
-      words_[i].store(local[i], std::memory_order_release);
+    constexpr size_t kFullWords = sizeof(T) / sizeof(uint64_t);
+    for (size_t i = 0; i < kFullWords; ++i) {
+      uint64_t word;
+      std::memcpy(&word, bytes + i * sizeof(uint64_t), sizeof word);
+      words_[i].store(word, std::memory_order_release);
+    }
+    if constexpr (kFullWords < kWords) {
+      uint64_t word = 0;
+      std::memcpy(&word, bytes + kFullWords * sizeof(uint64_t), sizeof(T) - kFullWords * sizeof(uint64_t));
+      words_[kFullWords].store(word, std::memory_order_release);
     }
     sequence_.store(sequence + 2, std::memory_order_release);
   }
