@@ -59,21 +59,29 @@ bool field(std::string_view line, std::string_view prefix, uint64_t* value) {
   return line.substr(0, prefix.size()) == prefix && leading_number(line.substr(prefix.size()), value);
 }
 
-/// The lines of `text` that are neither histogram rows nor "#" summary lines, the
-/// last kMaxQuoted characters of them: what cyclictest said when it failed.
-std::string messages_in(std::string_view text) {
-  std::string quoted;
+/// Calls `visit(line)` for each line of `text` (without its newline) until it returns false.
+template <class Visit>
+void for_each_line(std::string_view text, Visit&& visit) {
   size_t start = 0;
   while (start < text.size()) {
     size_t end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(start, end - start);
+    if (!visit(text.substr(start, end - start))) return;
     start = end + 1;
+  }
+}
+
+/// The lines of `text` that are neither histogram rows nor "#" summary lines, the
+/// last kMaxQuoted characters of them: what cyclictest said when it failed.
+std::string messages_in(std::string_view text) {
+  std::string quoted;
+  for_each_line(text, [&](std::string_view line) {
     uint64_t number = 0;
-    if (line.empty() || line[0] == '#' || leading_number(line, &number)) continue;
+    if (line.empty() || line[0] == '#' || leading_number(line, &number)) return true;
     if (!quoted.empty()) quoted += "; ";
     quoted += line;
-  }
+    return true;
+  });
   return quoted.size() <= kMaxQuoted ? quoted : "..." + quoted.substr(quoted.size() - kMaxQuoted);
 }
 
@@ -167,12 +175,8 @@ Result<LatencyCounts> parse_cyclictest_histogram(std::string_view text, size_t b
   size_t rows = 0;
   bool in_histogram = false, has_total = false, has_max = false, has_overflows = false;
   uint64_t total = 0, max_us = 0;
-  size_t start = 0;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(start, end - start);
-    start = end + 1;
+  std::string unexpected;  // the first histogram line that does not fit ("" when none)
+  for_each_line(text, [&](std::string_view line) {
     uint64_t bucket = 0;
     if (line == "# Histogram") {
       in_histogram = true;
@@ -185,13 +189,17 @@ Result<LatencyCounts> parse_cyclictest_histogram(std::string_view text, size_t b
       has_overflows = true;
     } else if (in_histogram && leading_number(line, &bucket)) {
       uint64_t count = 0;
-      if (!histogram_row(line, &bucket, &count) || bucket >= buckets || seen[bucket])
-        return Status::Error("unexpected histogram line '" + std::string(line) + "'");
+      if (!histogram_row(line, &bucket, &count) || bucket >= buckets || seen[bucket]) {
+        unexpected = line;
+        return false;
+      }
       seen[bucket] = true;
       counts.buckets[bucket] = count;
       ++rows;
     }
-  }
+    return true;
+  });
+  if (!unexpected.empty()) return Status::Error("unexpected histogram line '" + unexpected + "'");
   if (rows != buckets)
     return Status::Error("histogram has " + std::to_string(rows) + " rows, expected " + std::to_string(buckets));
   if (!has_total) return Status::Error("no '# Total' line");

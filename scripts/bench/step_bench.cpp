@@ -77,22 +77,24 @@ struct Prepared {
   }
 };
 
-}  // namespace
-
-Timing time_kernel(const Profile& profile, const Scenario& scenario, uint64_t steps) {
-  PlantKernel kernel(profile, scenario);
+/// A kernel's `steps` after a warm-up.
+template <class Kernel>
+Timing time_kernel_steps(const Profile& profile, const Scenario& scenario, uint64_t steps) {
+  Kernel kernel(profile, scenario);
   escape(kernel.run(kWarmupTicks));
   const Stopwatch watch;
   escape(kernel.run(steps));
   return watch.elapsed();
 }
 
+}  // namespace
+
+Timing time_kernel(const Profile& profile, const Scenario& scenario, uint64_t steps) {
+  return time_kernel_steps<PlantKernel>(profile, scenario, steps);
+}
+
 Timing time_flexos_kernel(const Profile& profile, const Scenario& scenario, uint64_t steps) {
-  FlexosKernel kernel(profile, scenario);
-  escape(kernel.run(kWarmupTicks));
-  const Stopwatch watch;
-  escape(kernel.run(steps));
-  return watch.elapsed();
+  return time_kernel_steps<FlexosKernel>(profile, scenario, steps);
 }
 
 Timing time_device_step(const Profile& profile, const Scenario& scenario, uint64_t steps) {
