@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "runtime/alloc_counter.hpp"
 #include "tests/devices/safety_rig.hpp"
 
 namespace exo::testing {
@@ -202,8 +203,9 @@ TEST(SafetyClosedLoop, AFaultLatchesUntilClearAndAssistanceNeedsAFreshEnable) {
   bool refused = false;
   for (const EventRecord& event : rig.events()) refused = refused || event.kind == EventKind::kEnableRefused;
   EXPECT_TRUE(refused);
-  // Faults, refusals and clears on the loop thread allocate nothing.
-  EXPECT_EQ(rig.status().loop_allocations, 0);
+  // Faults, refusals and clears on the loop thread allocate nothing (-1: a sanitizer
+  // build, where the counter cannot hook malloc).
+  EXPECT_EQ(rig.status().loop_allocations, kAllocCounterAvailable ? 0 : -1);
 }
 
 TEST(SafetyClosedLoop, EstopCutsTheTorqueInTheSameCycleFromEveryState) {
