@@ -341,8 +341,10 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
     commands_.pop();
     if (*stop) return;
   }
-  if (const int request = safe_stop_request_.exchange(0, std::memory_order_acq_rel); request != 0)
-    safe_stop(request == 1, tick);
+  // A plain load first: the exchange is a locked instruction, and requests are rare.
+  if (safe_stop_request_.load(std::memory_order_relaxed) != 0)
+    if (const int request = safe_stop_request_.exchange(0, std::memory_order_acq_rel); request != 0)
+      safe_stop(request == 1, tick);
   hal_.read(&frame_);
   // A simulated plant sees every tick however late the loop runs (kCatchUp): there the
   // clock's overruns are no missed control periods, and only the backend's missed bus
@@ -385,6 +387,22 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
   }
 }
 
+bool ControlLoop::publish_due(uint64_t tick, bool stop) const noexcept {
+  // In real time every tick: a reader may look at any moment. With the simulated clock
+  // the console reads the status only where the loop pauses (the horizon) or after it
+  // ended, so the loop publishes there, and every kFastPublishTicks for anyone looking
+  // in between: the snapshot's copy is a large share of an otherwise cheap tick.
+  if (!sim_clock_ || stop) return true;
+  return tick % kFastPublishTicks == 0 || tick + 1 >= sim_clock_->horizon();
+}
+
+void ControlLoop::publish_status(int64_t allocations_at_start) noexcept {
+  status_.records_dropped = dropped_.load(std::memory_order_relaxed);
+  status_.loop_allocations = allocations_at_start < 0 ? -1 : alloc_counter_loop_allocations() - allocations_at_start;
+  status_.overruns = clock_->overruns();
+  snapshot_.publish(status_);
+}
+
 void ControlLoop::run() noexcept {
   name_this_thread(kLoopThreadName);
   grant_ = setup_realtime_thread(options_.fifo_priority, options_.want_fifo, options_.want_mlock, options_.cpu);
@@ -404,27 +422,23 @@ void ControlLoop::run() noexcept {
     }
     step(tick, &stop);
     if (!stop) status_.ticks_completed = tick + 1;  // a stop at tick T runs ticks 0..T-1
-    status_.records_dropped = dropped_.load(std::memory_order_relaxed);
-    status_.loop_allocations =
-        allocations_at_start < 0 ? -1 : alloc_counter_loop_allocations() - allocations_at_start;
     // Page faults and latency percentiles cost a system call or a histogram scan:
     // once per second of loop time.
     if (tick % warmup_ticks == 0) {
       if (tick == warmup_ticks) faults_at_warmup_ = thread_minor_faults();
       if (tick > warmup_ticks) status_.loop_minor_faults = thread_minor_faults() - faults_at_warmup_;
     }
-    status_.overruns = clock_->overruns();
     if (stop) status_.running = false;
-    snapshot_.publish(status_);
+    if (publish_due(tick, stop)) publish_status(allocations_at_start);
     if (watchdog_) watchdog_->set_idle(true);
     clock_->tick_done(tick);
   }
   scratch_.kind = RecordKind::kEnd;
   scratch_.end_tick = status_.ticks_completed;
   push(scratch_);
-  alloc_counter_watch_this_thread(false);
   status_.running = false;
-  snapshot_.publish(status_);
+  publish_status(allocations_at_start);
+  alloc_counter_watch_this_thread(false);
   running_.store(false, std::memory_order_release);
   clock_->request_stop();  // nobody waits for ticks that will not come
 }

@@ -104,6 +104,9 @@ class ControlLoop {
   /// Ticks the loop keeps running after a requested safe stop's ramp, so that the
   /// streams show the torque off before the loop stops.
   static constexpr uint64_t kSafeStopTailTicks = 10;
+  /// With the simulated clock the status snapshot is published at the horizon, at the
+  /// end, and every this many ticks in between (in real time: every tick).
+  static constexpr uint64_t kFastPublishTicks = 256;
   /// The watchdog's cuts since start (0 without a supervisor). Thread-safe.
   uint64_t watchdog_trips() const noexcept { return watchdog_ ? watchdog_->trips() : 0; }
   /// Wall time the watchdog saw the loop stuck before its latest cut, ns. Thread-safe.
@@ -118,7 +121,8 @@ class ControlLoop {
   /// Tells the loop to push sample records into the ring (a stream wants them).
   void want_samples(bool on) noexcept { want_samples_.store(on, std::memory_order_release); }
 
-  /// The latest published status, with wake-up latency percentiles (console side).
+  /// The latest published status, with wake-up latency percentiles (console side). In
+  /// --fast it is current where the loop waits at its horizon and once it has ended.
   LoopStatus status() const noexcept;
   const RtGrant& rt_grant() const noexcept { return grant_; }
   /// Every tick's wake-up latency (real time; nullptr on the simulated clock). Any thread.
@@ -136,6 +140,10 @@ class ControlLoop {
   void push(const Record& record) noexcept;
   void push_event(EventRecord& event, uint64_t tick) noexcept;
   void safe_stop(bool ramp, uint64_t tick) noexcept;
+  /// Whether tick `tick` publishes the status snapshot (see kFastPublishTicks).
+  bool publish_due(uint64_t tick, bool stop) const noexcept;
+  /// Completes the status' counters and publishes it. Loop thread.
+  void publish_status(int64_t allocations_at_start) noexcept;
   ActuatorCommand supervise(const ActuatorCommand& command, uint64_t tick) noexcept;
   void after_write(const ActuatorCommand& written, uint64_t tick) noexcept;
   void show_written(const ActuatorCommand& written, Sample* sample) const noexcept;

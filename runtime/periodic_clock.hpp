@@ -50,8 +50,9 @@ class LoopClock {
   /// Any thread. Whether every tick before `tick` is over. Real-time safe.
   bool reached(uint64_t tick) const noexcept;
 
-  /// Console side. Blocks (yielding, then sleeping briefly) until reached(`tick`);
-  /// false if request_stop() came first. Not real-time.
+  /// Console side (any number of threads). Sleeps until reached(`tick`); false if
+  /// request_stop() came first. The loop wakes a waiter when it completes the tick
+  /// waited for (a futex), so waiting costs no processor. Not real-time.
   bool wait_until_reached(uint64_t tick) const noexcept;
 
   /// Any thread. Periods skipped because the loop was a whole period or more late.
@@ -64,12 +65,26 @@ class LoopClock {
  protected:
   /// Loop thread: `periods` consecutive periods were skipped. Real-time safe.
   void count_overrun(uint64_t periods) noexcept;
+  /// After request_stop(): wakes a loop asleep in wait_next(). Real-time safe.
+  virtual void wake_loop() noexcept {}
 
  private:
-  std::atomic<uint64_t> completed_{0};
-  std::atomic<uint64_t> overruns_{0};
-  std::atomic<uint64_t> longest_overrun_{0};
+  /// Wakes every thread in wait_until_reached(). Real-time safe.
+  void wake_waiters() const noexcept;
+
+  /// Written by the loop every tick: a cache line of its own, so that the lines the
+  /// loop only reads stay in its cache while others read this one.
+  alignas(64) std::atomic<uint64_t> completed_{0};
+  /// Smallest tick a waiter waits for (UINT64_MAX: none); the loop reads it every tick
+  /// and wakes the waiters once it has completed that tick.
+  alignas(64) mutable std::atomic<uint64_t> wanted_{UINT64_MAX};
+  /// Futex word of wait_until_reached(): changes at every wake-up.
+  mutable std::atomic<uint32_t> reached_events_{0};
+  /// Waiters asleep on reached_events_ (the loop makes no system call without one).
+  mutable std::atomic<uint32_t> sleepers_{0};
   std::atomic<bool> stop_{false};
+  alignas(64) std::atomic<uint64_t> overruns_{0};
+  std::atomic<uint64_t> longest_overrun_{0};
 };
 
 /// Where RealTimeClock reads the time and sleeps; replaced by a scripted source in
@@ -131,22 +146,28 @@ class RealTimeClock final : public LoopClock {
 };
 
 /// Clock for --fast: ticks follow each other without sleeping, but only ticks below
-/// the horizon run; the loop waits (yielding, then sleeping briefly; no locks, no
-/// allocation) for the console to raise it.
+/// the horizon run; at the horizon the loop spins briefly, then sleeps (a futex; no
+/// locks, no allocation) until the console raises it or stops the loop.
 class SimulatedClock final : public LoopClock {
  public:
   void start() noexcept override;
   bool wait_next(uint64_t* tick) noexcept override;
 
-  /// Console side. Lets the loop run every tick below `tick` (it starts at 0).
-  /// Lowering it does not undo ticks already run. Real-time safe.
+  /// Console side. Lets the loop run every tick below `tick` (it starts at 0), and
+  /// wakes it if it sleeps. Lowering it does not undo ticks already run. Real-time safe.
   void set_horizon(uint64_t tick) noexcept;
 
   /// Any thread. The current horizon. Real-time safe.
   uint64_t horizon() const noexcept;
 
  private:
-  std::atomic<uint64_t> horizon_{0};
+  void wake_loop() noexcept override;
+
+  /// Read by the loop every tick, written by the console at each horizon.
+  alignas(64) std::atomic<uint64_t> horizon_{0};
+  /// Futex word the loop sleeps on at the horizon: changes at every set_horizon().
+  std::atomic<uint32_t> horizon_events_{0};
+  std::atomic<bool> loop_asleep_{false};
   uint64_t next_tick_ = 0;
 };
 

@@ -33,8 +33,12 @@ class Watchdog {
   void start();
   void stop();
 
-  /// Loop side: a tick began, or the loop is making progress. Real-time safe.
-  void beat() noexcept { heartbeat_.fetch_add(1, std::memory_order_relaxed); }
+  /// Loop side (one thread): a tick began, or the loop is making progress. A load and
+  /// a store, no locked read-modify-write: only the loop writes the heartbeat.
+  /// Real-time safe.
+  void beat() noexcept {
+    heartbeat_.store(heartbeat_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
   /// Loop side: idle between ticks (true) or busy in one (false). Real-time safe.
   void set_idle(bool idle) noexcept { idle_.store(idle, std::memory_order_release); }
   /// Loop side, before the first tick: measure the calling thread's CPU time instead

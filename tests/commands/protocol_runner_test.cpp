@@ -174,7 +174,9 @@ TEST_F(ProtocolRun, KeepGoingReportsAFailingStepAndRunsTheRest) {
 }
 
 TEST_F(ProtocolRun, AnInterruptStopsTheWaitAtASafeStateAndRecordsIt) {
-  const std::string path = write("long.protocol", "protocol demo\nmark a\nwait 100\nmark never\n");
+  // The wait is far longer than the interrupter can take to see tick 2000, however
+  // loaded the machine: 8·10^4 s of session time are 8·10^7 ticks.
+  const std::string path = write("long.protocol", "protocol demo\nmark a\nwait 80000\nmark never\n");
   std::thread interrupter([this] {
     while (loop.completed() < 2000) loop.wait_completed(loop.completed() + 1);
     context.interrupt_signal.store(SIGINT);
@@ -184,14 +186,14 @@ TEST_F(ProtocolRun, AnInterruptStopsTheWaitAtASafeStateAndRecordsIt) {
   EXPECT_EQ(outcome.signal, SIGINT);
   EXPECT_EQ(context.interrupted_by, SIGINT);
   EXPECT_EQ(outcome.status.message(), path + ":3: wait: interrupted (SIGINT)");
-  EXPECT_LT(loop.completed(), 100'000u) << "the rest of the wait was dropped";
+  EXPECT_LT(loop.completed(), 10'000'000u) << "the rest of the wait was dropped";
   const std::vector<json> recorded = events();
   const std::vector<std::string> lines = summary(recorded);
   ASSERT_EQ(lines.size(), 6u);
   EXPECT_EQ(std::vector<std::string>(lines.begin() + 2, lines.end() - 1),
             (std::vector<std::string>{"safe_stop", "mode off", "enable"}));
   EXPECT_EQ(recorded.back()["state"], "interrupt");
-  EXPECT_LT(recorded.back()["t"].get<double>(), 100.0);
+  EXPECT_LT(recorded.back()["t"].get<double>(), 10'000.0);
 }
 
 TEST_F(ProtocolRun, TheRecordingHeaderNamesTheProtocolFileAndItsSha256) {

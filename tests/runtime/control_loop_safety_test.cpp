@@ -74,7 +74,9 @@ TEST(ControlLoopSafety, TheWatchdogCutsAHungLoopAndTheLoopLatchesWatchdog) {
   EXPECT_EQ(s.loop->watchdog_trips(), 1u);
   EXPECT_GT(s.loop->watchdog_detect_ns(), 0);
   // The loop then catches up the ticks it missed: overruns of the clock, which on a
-  // simulated plant are no fault (it sees every tick), so one clear is enough.
+  // simulated plant are no fault (it sees every tick), so one clear is enough. The
+  // fault record comes from the hung tick; the overruns from the late tick after it.
+  s.drain_until([&] { return s.loop->status().overruns > 0; });
   EXPECT_GT(s.loop->status().overruns, 0u);
   LoopCommand clear;
   clear.kind = CommandKind::kClear;

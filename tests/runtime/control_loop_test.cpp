@@ -694,6 +694,41 @@ TEST(ControlLoop, StatusReportsTheLatestTickItsModeAndTheCounters) {
   EXPECT_EQ(after.ticks_completed, 25u);
 }
 
+TEST(ControlLoop, OnTheSimulatedClockTheStatusIsCurrentAtEveryHorizonItStopsAt) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  loop.start();
+  // Horizons on and off the loop's in-between publishing period, one tick apart too.
+  const uint64_t period = ControlLoop::kFastPublishTicks;
+  for (const uint64_t horizon : {uint64_t{1}, uint64_t{2}, uint64_t{7}, period - 1, period, period + 1, period + 2,
+                                 3 * period + 5, 3 * period + 6, uint64_t{10'003}}) {
+    run_to(loop, horizon);
+    const LoopStatus status = loop.status();
+    EXPECT_EQ(status.ticks_completed, horizon);
+    EXPECT_EQ(status.sample.tick, horizon - 1);
+    EXPECT_EQ(status.sample.arm[0].theta_deg, static_cast<double>(horizon - 1));
+  }
+  loop.stop();
+}
+
+TEST(ControlLoop, OnTheSimulatedClockTheStatusOfAStoppedLoopCountsEveryTickAndRecord) {
+  FakeRig rig;
+  LoopOptions options = fast_options();
+  options.ring_capacity = 16;  // nobody drains: the loop waits at the full ring until stopped
+  ControlLoop loop(rig.device, rig.hal, rig.params, options);
+  loop.want_samples(true);
+  loop.start();
+  run_to(loop, 5);
+  loop.set_horizon(1'000);
+  while (loop.ring().size_approx() < loop.ring().capacity()) std::this_thread::yield();
+  loop.stop();
+  const LoopStatus status = loop.status();
+  EXPECT_FALSE(status.running);
+  EXPECT_EQ(status.ticks_completed, loop.completed());
+  EXPECT_EQ(status.records_dropped, loop.dropped().load()) << "the drops counted while stopping are shown";
+  EXPECT_GT(status.records_dropped, 0u);
+}
+
 TEST(ControlLoop, StatusReadWhileTheLoopRunsIsAlwaysOneWholeTick) {
   FakeRig rig;
   ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
