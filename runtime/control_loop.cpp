@@ -332,6 +332,13 @@ void ControlLoop::apply(const LoopCommand& command, uint64_t tick, bool* stop) n
 }
 
 void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
+  // A command or a safe stop changes the state the previous tick's sample shows: a
+  // sample still to fill in is filled in first.
+  if (sample_pending_) {
+    const LoopCommand* due = commands_.front();
+    if ((due != nullptr && due->apply_tick <= tick) || safe_stop_request_.load(std::memory_order_relaxed) != 0)
+      show_pending_sample();
+  }
   while (const LoopCommand* command = commands_.front()) {
     if (command->apply_tick > tick) break;
     if (command->apply_tick < tick) ++status_.late_commands;
@@ -357,12 +364,41 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
   hal_.write(written);
   after_write(written, tick);
 
+  for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
+    const double effort_Nm = frame_.effort_Nm[i];
+    LoopStatus::EffortTotals& totals = status_.effort[i];
+    if (std::isnan(effort_Nm)) continue;
+    if (effort_Nm > 0) totals.flexor_sq_sum_Nm2 += effort_Nm * effort_Nm;
+    else if (effort_Nm < 0) totals.extensor_sq_sum_Nm2 += effort_Nm * effort_Nm;
+    ++totals.samples;
+  }
+  // The sample and the safety part of the status are read only where they are
+  // published or streamed: with the simulated clock most ticks do neither, and what
+  // the sample shows is this tick's state, so it is filled in only on those ticks, or
+  // later from the same state (show_pending_sample).
+  last_written_ = written;
+  const bool streaming = want_samples_.load(std::memory_order_acquire);
+  if (!streaming && !publish_due(tick, false)) {
+    sample_pending_tick_ = tick;
+    sample_pending_ = true;
+    return;
+  }
+  show_sample(tick);
+  if (streaming) {
+    scratch_.kind = RecordKind::kSample;
+    scratch_.sample = status_.sample;
+    push(scratch_);
+  }
+}
+
+void ControlLoop::show_sample(uint64_t tick) noexcept {
+  sample_pending_ = false;
   Sample& sample = status_.sample;
   sample.tick = tick;
   sample.t_s = static_cast<double>(tick) * dt_s_;
   device_.fill(&sample);
   if (supervised_) {
-    show_written(written, &sample);
+    show_written(last_written_, &sample);
     sample.state = supervisor_.state();
     status_.safety = supervisor_.status();
   } else {
@@ -371,20 +407,13 @@ void ControlLoop::step(uint64_t tick, bool* stop) noexcept {
   }
   for (Arm arm : kArms) status_.safety.homing_required[static_cast<size_t>(index(arm))] = device_.homing_required(arm);
   for (size_t i = 0; i < static_cast<size_t>(kArmCount); ++i) {
-    const double effort_Nm = frame_.effort_Nm[i];
-    sample.arm[i].effort_Nm = effort_Nm;
+    sample.arm[i].effort_Nm = frame_.effort_Nm[i];
     sample.arm[i].load_kg = frame_.load_kg[i];
-    LoopStatus::EffortTotals& totals = status_.effort[i];
-    if (std::isnan(effort_Nm)) continue;
-    if (effort_Nm > 0) totals.flexor_sq_sum_Nm2 += effort_Nm * effort_Nm;
-    else if (effort_Nm < 0) totals.extensor_sq_sum_Nm2 += effort_Nm * effort_Nm;
-    ++totals.samples;
   }
-  if (want_samples_.load(std::memory_order_acquire)) {
-    scratch_.kind = RecordKind::kSample;
-    scratch_.sample = sample;
-    push(scratch_);
-  }
+}
+
+void ControlLoop::show_pending_sample() noexcept {
+  if (sample_pending_) show_sample(sample_pending_tick_);
 }
 
 bool ControlLoop::publish_due(uint64_t tick, bool stop) const noexcept {
@@ -437,6 +466,7 @@ void ControlLoop::run() noexcept {
   scratch_.end_tick = status_.ticks_completed;
   push(scratch_);
   status_.running = false;
+  show_pending_sample();
   publish_status(allocations_at_start);
   alloc_counter_watch_this_thread(false);
   running_.store(false, std::memory_order_release);

@@ -147,6 +147,11 @@ class ControlLoop {
   ActuatorCommand supervise(const ActuatorCommand& command, uint64_t tick) noexcept;
   void after_write(const ActuatorCommand& written, uint64_t tick) noexcept;
   void show_written(const ActuatorCommand& written, Sample* sample) const noexcept;
+  /// Fills in the status' sample and safety part for `tick`, from the device's,
+  /// supervisor's and frame's present state and the tick's written command.
+  void show_sample(uint64_t tick) noexcept;
+  /// show_sample() for the latest tick that left it to later, if any.
+  void show_pending_sample() noexcept;
 
   Device& device_;
   Hal& hal_;
@@ -175,6 +180,9 @@ class ControlLoop {
   bool was_homing_ = false;
   LoopStatus status_;
   SensorFrame frame_;
+  ActuatorCommand last_written_;   ///< the latest tick's command to the backend
+  bool sample_pending_ = false;    ///< status_.sample lags behind sample_pending_tick_
+  uint64_t sample_pending_tick_ = 0;
   Record scratch_;
   long faults_at_warmup_ = 0;
 };

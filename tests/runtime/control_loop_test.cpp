@@ -729,6 +729,39 @@ TEST(ControlLoop, OnTheSimulatedClockTheStatusOfAStoppedLoopCountsEveryTickAndRe
   EXPECT_GT(status.records_dropped, 0u);
 }
 
+TEST(ControlLoop, OnTheSimulatedClockAStopBetweenPublishingTicksStillShowsTheLastTickThatRan) {
+  // Tick 999 is neither a horizon nor on the publishing period: its sample is filled
+  // in once the loop stops, from the state tick 999 left, not the level applied at
+  // the stop's tick just before the stop.
+  ASSERT_NE(999 % ControlLoop::kFastPublishTicks, 0u);
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  ASSERT_TRUE(loop.enqueue(level_at(500, 3, ArmMask::both())));
+  ASSERT_TRUE(loop.enqueue(level_at(1000, 5, ArmMask::both())));
+  ASSERT_TRUE(loop.enqueue(stop_at(1000)));
+  loop.start();
+  loop.set_horizon(100'000);
+  loop.join();
+  const LoopStatus status = loop.status();
+  EXPECT_EQ(status.ticks_completed, 1000u);
+  EXPECT_EQ(status.sample.tick, 999u);
+  EXPECT_EQ(status.sample.arm[0].theta_deg, 999.0);
+  EXPECT_EQ(status.sample.arm[0].level_cmd, 3);
+}
+
+TEST(ControlLoop, OnTheSimulatedClockALoopStoppedWhileRunningShowsTheLastTickThatRan) {
+  FakeRig rig;
+  ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
+  loop.start();
+  loop.set_horizon(100'000'000);
+  loop.wait_completed(5'000);
+  loop.stop();
+  const LoopStatus status = loop.status();
+  ASSERT_GE(status.ticks_completed, 5'000u);
+  EXPECT_EQ(status.sample.tick + 1, status.ticks_completed);
+  EXPECT_EQ(status.sample.arm[0].theta_deg, static_cast<double>(status.sample.tick));
+}
+
 TEST(ControlLoop, StatusReadWhileTheLoopRunsIsAlwaysOneWholeTick) {
   FakeRig rig;
   ControlLoop loop(rig.device, rig.hal, rig.params, fast_options());
