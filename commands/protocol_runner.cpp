@@ -134,6 +134,11 @@ Result<ProtocolPlan> plan_protocol(const Protocol& protocol, const Registry& reg
 RunOutcome run_protocol(CommandContext& ctx, const RunOptions& options) {
   Context& c = context_of(ctx);
   RunOutcome outcome;
+  std::error_code ec;
+  if (std::filesystem::is_directory(options.path, ec)) {
+    outcome.status = Status::Error(options.path + ": cannot open: " + std::strerror(EISDIR));
+    return outcome;
+  }
   std::ifstream file(options.path, std::ios::binary);
   if (!file) {
     outcome.status = Status::Error(options.path + ": cannot open: " + std::strerror(errno));
@@ -141,6 +146,10 @@ RunOutcome run_protocol(CommandContext& ctx, const RunOptions& options) {
   }
   std::ostringstream bytes;
   bytes << file.rdbuf();
+  if (file.bad()) {
+    outcome.status = Status::Error(options.path + ": cannot read: " + std::strerror(errno));
+    return outcome;
+  }
   const std::string text = bytes.str();
   Result<Protocol> loaded = load_protocol(text, options.path, c.seed());
   if (!loaded.ok()) {

@@ -29,18 +29,34 @@ Status run_script(LineSource& source, const Registry& registry, CommandContext& 
 int run_session(LineSource& source, const Registry& registry, CommandContext& ctx,
                 const SessionOptions& options) {
   int exit_status = 0;
+  const auto report = [&](const Status& status) {
+    *ctx.err << source.location() << ": " << status.message() << '\n';
+    exit_status = kCommandFailedExit;
+  };
   std::string line;
   while (!ctx.quit_requested && source.next(&line)) {
     if (options.echo) *ctx.err << line << '\n';
+    if (options.keep_going && !source.interactive()) {
+      // Each command of the line on its own, as a protocol runs them with --keep-going.
+      Result<std::vector<Words>> commands = tokenize(line);
+      if (!commands.ok()) {
+        report(commands.status());
+        continue;
+      }
+      for (const Words& words : commands.value()) {
+        if (Status status = registry.dispatch(ctx, words); !status) report(status);
+        if (ctx.quit_requested) break;
+      }
+      continue;
+    }
     const Status status = run_line(registry, ctx, line);
     if (status.ok()) continue;
     if (source.interactive()) {
       *ctx.err << "error: " << status.message() << '\n';
       continue;
     }
-    *ctx.err << source.location() << ": " << status.message() << '\n';
-    exit_status = kCommandFailedExit;
-    if (!options.keep_going) break;
+    report(status);
+    break;
   }
   return exit_status;
 }

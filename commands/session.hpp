@@ -15,8 +15,8 @@ namespace exo {
 inline constexpr int kCommandFailedExit = 1;
 
 struct SessionOptions {
-  /// In a non-interactive source, keep running after a failed command (the session
-  /// still returns kCommandFailedExit).
+  /// In a non-interactive source, keep running after a failed command, the next one
+  /// of the same line included (the session still returns kCommandFailedExit).
   bool keep_going = false;
   /// Write each line to `ctx.err` before running it.
   bool echo = false;
@@ -32,7 +32,8 @@ Status run_script(LineSource& source, const Registry& registry, CommandContext& 
 
 /// Reads and runs lines until the source ends or a command requests quit.
 /// Interactive source: an error prints `error: MESSAGE` to `ctx.err` and the loop
-/// goes on. Otherwise it prints `LOCATION: MESSAGE` and stops, unless `keep_going`.
+/// goes on with the next line. Otherwise it prints `LOCATION: MESSAGE` and stops,
+/// unless `keep_going`, which reports every failing command and runs the rest.
 /// Returns 0, or kCommandFailedExit if a command failed in a non-interactive source.
 int run_session(LineSource& source, const Registry& registry, CommandContext& ctx,
                 const SessionOptions& options);

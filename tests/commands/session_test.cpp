@@ -120,6 +120,23 @@ TEST_F(SessionTest, KeepGoingRunsTheRestAndStillFails) {
   EXPECT_EQ(err.str(), "script.txt:1: fail: it went wrong\nscript.txt:3: fail: it went wrong\n");
 }
 
+TEST_F(SessionTest, KeepGoingRunsTheRestOfALineAfterAFailingCommandToo) {
+  SessionOptions options;
+  options.keep_going = true;
+  StringLineSource source("fail; a 1; nope; b", "-c");
+  EXPECT_EQ(run_session(source, registry, ctx, options), kCommandFailedExit);
+  EXPECT_EQ(log, (std::vector<std::string>{"fail", "a 1", "b"}));
+  EXPECT_EQ(err.str(), "-c:1: fail: it went wrong\n-c:1: unknown command 'nope' (try 'help')\n");
+}
+
+TEST_F(SessionTest, KeepGoingReportsALineThatDoesNotTokenizeAndRunsTheNextLine) {
+  SessionOptions options;
+  options.keep_going = true;
+  EXPECT_EQ(run_script_text("a \"open\nb\n", options), kCommandFailedExit);
+  EXPECT_EQ(log, (std::vector<std::string>{"b"}));
+  EXPECT_EQ(err.str(), "script.txt:1: unterminated \" quote\n");
+}
+
 TEST_F(SessionTest, CommandStringRunsEveryCommandSeparatedBySemicolons) {
   StringLineSource source("a 1; b; a 2", "-c");
   EXPECT_EQ(run_session(source, registry, ctx, {}), 0);
