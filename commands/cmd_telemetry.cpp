@@ -1,7 +1,10 @@
 // telemetry start|stop|list|schema: NDJSON streams to stdout or files.
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 
+#include <chrono>
 #include <iomanip>
+#include <thread>
 
 #include "commands/arg_parse.hpp"
 #include "commands/builtin_commands.hpp"
@@ -17,6 +20,40 @@ namespace {
 constexpr std::string_view kTelemetryWords[] = {"start", "stop", "list", "schema"};
 // Sample rate of a stream when --rate is not given, Hz.
 constexpr double kDefaultRate_Hz = 100.0;
+// How long `telemetry start` waits for a stopped stream on the same file to close
+// (wall time), and how often it looks.
+constexpr auto kStoppedStreamCloseWait = std::chrono::seconds(2);
+constexpr auto kStoppedStreamPoll = std::chrono::milliseconds(1);
+// How FileSink::describe() begins, before the path.
+constexpr std::string_view kFilePrefix = "file ";
+
+/// The id of a stream still writing the file at `path` (the same file by device and
+/// inode, whatever the path's spelling), or 0. A stream stopped at a tick the session
+/// has passed closes once the writer has written its last record: that is waited for,
+/// a little.
+int stream_writing_file(Context& c, const std::string& path) {
+  struct stat wanted {};
+  if (::stat(path.c_str(), &wanted) != 0) return 0;  // not there yet: nobody writes it
+  const auto same_file = [&wanted](const StreamInfo& stream) {
+    if (stream.sink.rfind(kFilePrefix, 0) != 0) return false;
+    struct stat written {};
+    const std::string other = stream.sink.substr(kFilePrefix.size());
+    return ::stat(other.c_str(), &written) == 0 && written.st_dev == wanted.st_dev && written.st_ino == wanted.st_ino;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + kStoppedStreamCloseWait;
+  for (;;) {
+    int open_id = 0;
+    bool closing = false;
+    for (const StreamInfo& stream : c.writer().list()) {
+      if (stream.closed || !same_file(stream)) continue;
+      open_id = stream.id;
+      closing = stream.stop_tick < c.stamp();
+      if (!closing) return open_id;
+    }
+    if (open_id == 0 || !closing || std::chrono::steady_clock::now() >= deadline) return open_id;
+    std::this_thread::sleep_for(kStoppedStreamPoll);
+  }
+}
 
 }  // namespace
 
@@ -61,6 +98,10 @@ Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view>
         return Status::Error("telemetry start: stream #" + std::to_string(stream.id) + " already writes to stdout");
     sink = std::make_unique<FdSink>(1, "stdout");
   } else if (to.rfind("file:", 0) == 0 && to.size() > 5) {
+    // Opening truncates: a file another stream writes would lose what it recorded.
+    if (const int other = stream_writing_file(c, to.substr(5)); other != 0)
+      return Status::Error("telemetry start: " + to.substr(5) + ": stream #" + std::to_string(other) +
+                           " writes to it (stop it, and start the new one after a 'wait')");
     Result<std::unique_ptr<FileSink>> file = FileSink::open(to.substr(5));
     if (!file.ok()) return file.status().prefixed("telemetry start");
     sink = std::move(file.value());
@@ -72,6 +113,7 @@ Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view>
     provenance.rate_Hz = config.rate_Hz;
     provenance.fields = config.fields;
     provenance.profile = &c.profile();
+    provenance.profile_sha256 = c.profile_sha256;
     provenance.seed = c.seed();
     provenance.calibration = c.calibration_values();
     provenance.start_wall_time = c.start_wall_time;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// SHA-256 (FIPS 180-4) of a byte string, for the protocol file's fingerprint in
-/// recording headers. Not real-time.
+/// SHA-256 (FIPS 180-4) of a byte string, for the protocol's and the profile's
+/// fingerprints in recording headers. Not real-time.
 #include <string>
 #include <string_view>
 
@@ -9,5 +9,9 @@ namespace exo {
 
 /// The SHA-256 digest of `bytes` as 64 lowercase hex digits.
 std::string sha256_hex(std::string_view bytes);
+
+/// The SHA-256 digest of the file at `path`, as sha256_hex(); empty when it cannot be
+/// read.
+std::string file_sha256_hex(const std::string& path);
 
 }  // namespace exo

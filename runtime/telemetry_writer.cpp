@@ -168,6 +168,8 @@ std::vector<StreamInfo> TelemetryWriter::list() const {
     info.records_written = stream->written;
     info.samples_dropped = stream->dropped;
     info.stopped = stream->state != Stream::State::kOpen;
+    info.stop_tick = stream->config.stop_tick;
+    info.closed = stream->state == Stream::State::kClosed;
     info.failed = stream->failed;
     info.message = stream->message;
     infos.push_back(std::move(info));

@@ -53,7 +53,7 @@ constexpr FieldDoc kHeaderFields[] = {
      "object, in their order in a sample",
      "theta_deg|theta_dot_dps|level_cmd|level|spring_mm|tau_Nm|q_deg|omega_dps|phi_deg|tau_des_Nm|"
      "tau_j_Nm|tau_m_Nm|current_A|gamma_rad|inhibited|enabled|effort_Nm|load_kg|state"},
-    {"seed", "integer", nullptr, false, "seed of the simulator and of randomised protocols"},
+    {"seed", "integer", nullptr, false, "--seed: seed of the simulator (a protocol's own seed is in its protocol start event)"},
     {"subject", "string", nullptr, true, "pseudonymous subject id"},
     {"start_wall_time", "string", nullptr, true, "wall-clock start time, ISO 8601 UTC"},
     {"profile_path", "string", nullptr, true, "profile file the constants came from"},
