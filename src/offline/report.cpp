@@ -384,6 +384,17 @@ int run_report(const ReportOptions& options, std::ostream& out, std::ostream& er
   report.marks = builder.rows();
   report.trials = collector.results();
   report.baseline = find_baseline(report.trials, options.baseline);
+  if (!options.baseline.empty() && !report.baseline) {
+    std::vector<std::string> conditions;
+    for (const TrialArmStats& r : report.trials)
+      if (std::find(conditions.begin(), conditions.end(), r.trial.condition) == conditions.end())
+        conditions.push_back(r.trial.condition);
+    std::string known;
+    for (const std::string& name : conditions) known += (known.empty() ? "" : ", ") + (name.empty() ? "(none)" : name);
+    err << "report: --baseline " << options.baseline << ": no such condition in " << options.input
+        << (known.empty() ? " (it has no trials)" : " (its conditions: " + known + ")") << '\n';
+    return kExitUsage;
+  }
   if (report.baseline) pair_with_baseline(&report.trials, *report.baseline);
   report.levels = level_rows(report.trials);
   report.effort = effort_rows(report.trials, report.baseline);

@@ -192,6 +192,17 @@ TEST(ReportTrials, BaselineCanBeNamedAndAbsentBaselineIsSaid) {
   EXPECT_EQ(none.out.find("-50.00"), std::string::npos);
 }
 
+TEST(ReportTrials, ANamedBaselineTheRecordingDoesNotHaveIsAUsageErrorListingItsConditions) {
+  const Output misspelt = report("session2_misspelt.ndjson", session2(), false, "EXO-Fixd");
+  EXPECT_EQ(misspelt.code, kExitUsage);
+  EXPECT_EQ(misspelt.out, "");
+  EXPECT_NE(misspelt.err.find("report: --baseline EXO-Fixd: no such condition in "), std::string::npos)
+      << misspelt.err;
+  EXPECT_NE(misspelt.err.find("(its conditions: "), std::string::npos) << misspelt.err;
+  EXPECT_NE(misspelt.err.find("EXO-Fixed"), std::string::npos) << misspelt.err;
+  EXPECT_NE(misspelt.err.find("NO EXO"), std::string::npos) << misspelt.err;
+}
+
 TEST(ReportTrials, JsonHoldsEveryTableAndTheTrialsUnderStableKeys) {
   const Output run = report("session2_json.ndjson", session2(), true);
   ASSERT_EQ(run.code, kExitOk) << run.err;
