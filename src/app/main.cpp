@@ -28,6 +28,7 @@
 #include "commands/context.hpp"
 #include "commands/line_source.hpp"
 #include "commands/protocol_runner.hpp"
+#include "commands/protocol_sha256.hpp"
 #include "commands/registry.hpp"
 #include "commands/session.hpp"
 #include "commands/terminal.hpp"
@@ -140,6 +141,12 @@ int load_device_profile(const Options& options, Profile* profile) {
 int load_tasks(const Options& options, const Profile& profile, std::optional<TaskLibrary>* tasks) {
   const std::string path =
       options.tasks.empty() ? (fs::path(profile.source).parent_path() / "tasks.json").string() : options.tasks;
+  std::error_code ec;
+  if (options.tasks.empty() && !fs::exists(path, ec)) {
+    std::cerr << "exoctl: " << path << ": cannot open: No such file or directory (the task library beside the "
+                 "profile; give another with --tasks FILE)\n";
+    return kExitNoInput;
+  }
   if (int code = require_file(path); code != kExitOk) return code;
   Result<TaskLibrary> loaded = load_task_library(path);
   if (!loaded.ok()) {
@@ -254,9 +261,6 @@ int run_console(const Options& options) {
   Profile profile;
   if (int code = load_device_profile(options, &profile); code != kExitOk) return code;
 
-  std::optional<TaskLibrary> tasks;
-  if (int code = load_tasks(options, profile, &tasks); code != kExitOk) return code;
-
   std::unique_ptr<SimulatedRig> rig = make_simulated_rig(options.device, options.seed);
   Device& device = *rig->device;
   Hal& hal = *rig->hal;
@@ -265,6 +269,9 @@ int run_console(const Options& options) {
     std::cerr << "exoctl: " << configured.message() << "\n";
     return kExitConfig;
   }
+
+  std::optional<TaskLibrary> tasks;
+  if (int code = load_tasks(options, profile, &tasks); code != kExitOk) return code;
 
   LoopOptions loop_options;
   loop_options.rate_Hz = profile.value("loop.rate_Hz");
@@ -282,6 +289,7 @@ int run_console(const Options& options) {
   Context context(loop, writer, params, profile, check, options.seed);
   context.start_wall_time = wall_time_utc();
   context.profile_path = profile.source;
+  context.profile_sha256 = file_sha256_hex(profile.source);
   context.yes = options.yes;
   context.tasks = &*tasks;
   Registry registry;
@@ -305,7 +313,11 @@ int run_console(const Options& options) {
     code = run_session(source, registry, command_context, session_options);
   } else if (!options.script.empty()) {
     // A script is a protocol file (a plain command script is one too): `run FILE`, then quit.
-    if (std::ifstream file(options.script); !file) {
+    std::error_code ec;
+    if (fs::is_directory(options.script, ec)) {
+      std::cerr << "exoctl: " << options.script << ": cannot open: " << std::strerror(EISDIR) << "\n";
+      code = kExitNoInput;
+    } else if (std::ifstream file(options.script); !file) {
       std::cerr << "exoctl: " << options.script << ": cannot open: " << std::strerror(errno) << "\n";
       code = kExitNoInput;
     } else {
@@ -343,6 +355,12 @@ int run_console(const Options& options) {
   g_loop = nullptr;
   g_writer = nullptr;
   if (context.interrupted_by != 0) code = context.interrupted_by == SIGINT ? kExitSigint : kExitSigterm;
+  // The console's answers are its output: losing them (a full disk, a closed pipe) is
+  // an I/O error, as for the offline tools.
+  if (!std::cout.flush() && code == kExitOk) {
+    std::cerr << "exoctl: cannot write the output\n";
+    code = kExitIoErr;
+  }
   return code;
 }
 
@@ -462,6 +480,10 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
 
+  if (!options.commands.empty() && !options.script.empty()) {
+    std::cerr << "exoctl: -c and --script exclude each other: give one of them\n";
+    return kExitUsage;
+  }
   if (!options.record.empty() && options.script.empty()) {
     std::cerr << "exoctl: --record needs --script FILE\n";
     return kExitUsage;

@@ -195,6 +195,127 @@ TEST(Console, AFileSinkStartsWithAProvenanceHeader) {
   EXPECT_EQ(of_type(records, "sample").size(), 10u);
 }
 
+TEST(Console, DashCAndAScriptTogetherAreAUsageErrorAndRunNeither) {
+  ScratchDir dir;
+  write_file(dir / "marks.exo", "status\n");
+  const RunResult both = run_exoctl(dir, {"--fast", "--script", "marks.exo", "-c", "get algo.fs_Hz"});
+  EXPECT_EQ(both.exit_code, 64);
+  EXPECT_EQ(both.out, "");
+  EXPECT_NE(both.err.find("-c and --script exclude each other"), std::string::npos) << both.err;
+  const RunResult recorded =
+      run_exoctl(dir, {"--fast", "--script", "marks.exo", "--record", "r.ndjson", "-c", "wait 1"});
+  EXPECT_EQ(recorded.exit_code, 64);
+  EXPECT_FALSE(std::filesystem::exists(dir / "r.ndjson"));
+}
+
+TEST(Console, ADirectoryGivenAsAScriptOrToRunCannotBeOpened) {
+  ScratchDir dir;
+  std::filesystem::create_directory(dir / "folder.protocol");
+  const RunResult script = run_exoctl(dir, {"--fast", "--script", "folder.protocol"});
+  EXPECT_EQ(script.exit_code, 66);
+  EXPECT_NE(script.err.find("exoctl: folder.protocol: cannot open: Is a directory"), std::string::npos)
+      << script.err;
+  const RunResult run = run_exoctl(dir, {"--fast", "-c", "run folder.protocol"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("-c:1: folder.protocol: cannot open: Is a directory"), std::string::npos) << run.err;
+}
+
+TEST(Console, KeepGoingRunsTheCommandsOfALineAfterAFailingOneInDashCAndFromAPipe) {
+  ScratchDir dir;
+  const RunResult dash_c = run_exoctl(dir, {"--fast", "--keep-going", "-c", "frob; get algo.fs_Hz"});
+  EXPECT_EQ(dash_c.exit_code, 1);
+  EXPECT_EQ(dash_c.out, "100 Hz\n");
+  EXPECT_NE(dash_c.err.find("-c:1: unknown command 'frob'"), std::string::npos) << dash_c.err;
+  const RunResult piped = run_exoctl(dir, {"--fast", "--keep-going"}, "frob; get algo.fs_Hz\n");
+  EXPECT_EQ(piped.exit_code, 1);
+  EXPECT_EQ(piped.out, "100 Hz\n");
+}
+
+TEST(Console, AConsoleThatCannotWriteItsAnswersExitsWithAnIoError) {
+  ScratchDir dir;
+  const RunResult full = run_in_dir(dir, "{ " + shell_quote(exoctl_path()) + " --fast -c status > /dev/full; }", {});
+  EXPECT_EQ(full.exit_code, 74);
+  EXPECT_NE(full.err.find("exoctl: cannot write the output"), std::string::npos) << full.err;
+}
+
+TEST(Console, ASecondStreamToTheFileAStreamWritesIsRefusedAndTheRecordingStaysWhole) {
+  ScratchDir dir;
+  const RunResult run = run_exoctl(dir, {"--fast"},
+                                   "telemetry start --to file:rec.ndjson\n"
+                                   "sim sine 90 40 3\n"
+                                   "wait 1\n"
+                                   "telemetry start --to file:./rec.ndjson --rate 10\n");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("stdin:4: telemetry start: ./rec.ndjson: stream #1 writes to it"), std::string::npos)
+      << run.err;
+  const auto records = parse_ndjson(read_file(dir / "rec.ndjson"));  // every line parses
+  ASSERT_GE(records.size(), 3u);
+  EXPECT_EQ(records.front()["type"], "header");
+  EXPECT_EQ(records.back()["type"], "end");
+  EXPECT_EQ(of_type(records, "sample").size(), 100u);
+
+  // Once the first is stopped and the session has moved on, the file can be written anew.
+  const RunResult again = run_exoctl(dir, {"--fast"},
+                                     "telemetry start --to file:rec.ndjson\n"
+                                     "wait 1\n"
+                                     "telemetry stop all\n"
+                                     "wait 0.1\n"
+                                     "telemetry start --to file:rec.ndjson --rate 10\n"
+                                     "wait 1\n");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto second = parse_ndjson(read_file(dir / "rec.ndjson"));
+  ASSERT_GE(second.size(), 3u);
+  EXPECT_EQ(second.front()["rate_Hz"], 10);
+  EXPECT_EQ(of_type(second, "sample").size(), 10u);
+}
+
+TEST(Console, TheRecordingHeaderCarriesTheSha256OfTheProfileFile) {
+  ScratchDir dir;
+  const std::string profile = std::string(EXO_SOURCE_DIR) + "/profiles/hpulse.json";
+  const RunResult run = run_exoctl(dir, {"--fast", "--profile", profile, "-c",
+                                         "telemetry start --to file:rec.ndjson; wait 0.1"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const RunResult sum = run_in_dir(dir, "sha256sum " + shell_quote(profile), {});
+  ASSERT_EQ(sum.exit_code, 0) << sum.err;
+  const auto records = parse_ndjson(read_file(dir / "rec.ndjson"));
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.front()["profile_sha256"], sum.out.substr(0, 64));
+  EXPECT_EQ(records.front()["profile_path"], profile);
+
+  // `profile load` makes the loaded file the one later recordings name.
+  const RunResult loaded = run_exoctl(dir, {"--fast", "--profile", profile, "-c",
+                                            "profile save copy.json; profile load copy.json; "
+                                            "telemetry start --to file:after.ndjson; wait 0.1"});
+  ASSERT_EQ(loaded.exit_code, 0) << loaded.err;
+  const RunResult copy_sum = run_in_dir(dir, "sha256sum copy.json", {});
+  const auto after = parse_ndjson(read_file(dir / "after.ndjson"));
+  ASSERT_FALSE(after.empty());
+  EXPECT_EQ(after.front()["profile_sha256"], copy_sum.out.substr(0, 64));
+  EXPECT_EQ(after.front()["profile_path"], "copy.json");
+}
+
+TEST(Console, AProfileAwayFromItsTaskLibraryIsCheckedFirstAndTheMissingLibraryNamesTasks) {
+  ScratchDir dir;
+  ASSERT_EQ(run_exoctl(dir, {"--fast", "-c", "profile save saved.json"}).exit_code, 0);
+  const RunResult alone = run_exoctl(dir, {"--fast", "--profile", "saved.json", "-c", "status"});
+  EXPECT_EQ(alone.exit_code, 66);
+  EXPECT_NE(alone.err.find("tasks.json: cannot open"), std::string::npos) << alone.err;
+  EXPECT_NE(alone.err.find("--tasks FILE"), std::string::npos) << alone.err;
+  const std::string tasks = std::string(EXO_SOURCE_DIR) + "/profiles/tasks.json";
+  const RunResult with_tasks =
+      run_exoctl(dir, {"--fast", "--profile", "saved.json", "--tasks", tasks, "-c", "get algo.sigma_min_deg"});
+  EXPECT_EQ(with_tasks.exit_code, 0) << with_tasks.err;
+  // A bad profile is a configuration error (78), whether or not a task library is beside it.
+  std::string text = read_file(dir / "saved.json");
+  const size_t loop_rate = text.find("\"loop.rate_Hz\"");
+  ASSERT_NE(loop_rate, std::string::npos);
+  text.replace(loop_rate, std::string("\"loop.rate_Hz\"").size(), "\"loop.rate_Hzz\"");
+  write_file(dir / "bad.json", text);
+  const RunResult bad = run_exoctl(dir, {"--fast", "--profile", "bad.json", "-c", "status"});
+  EXPECT_EQ(bad.exit_code, 78) << bad.err;
+  EXPECT_NE(bad.err.find("bad.json: params.loop.rate_Hz"), std::string::npos) << bad.err;
+}
+
 TEST(Console, HelpAndVersionExitZeroAndBadOptionsExit64) {
   ScratchDir dir;
   EXPECT_EQ(run_exoctl(dir, {"--help"}).exit_code, 0);
