@@ -1,6 +1,7 @@
 // telemetry start|stop|list|schema: NDJSON streams to stdout or files.
-#include <spdlog/spdlog.h>
 #include <sys/stat.h>
+
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <iomanip>

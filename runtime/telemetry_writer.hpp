@@ -42,7 +42,7 @@ struct StreamInfo {
   uint32_t fields = 0;           ///< SampleField mask
   uint64_t records_written = 0;  ///< lines the sink accepted (header, samples, ..., end)
   uint64_t samples_dropped = 0;  ///< ring records reported lost to this stream
-  bool stopped = false;          ///< closed: stop tick reached, loop ended, or failed
+  bool stopped = false;          ///< takes no more records: stop tick reached, loop ended, or failed
   uint64_t stop_tick = UINT64_MAX;  ///< first tick past the stream (UINT64_MAX: no stop asked)
   bool closed = false;           ///< stopped, and its last record written (or the sink failed)
   bool failed = false;           ///< the sink failed (broken pipe, disk full, ...)
