@@ -3,7 +3,6 @@
 
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
-#include "commands/protocol_sha256.hpp"
 
 namespace exo {
 
@@ -41,7 +40,6 @@ Status load(Context& c, const std::string& path) {
   for (const auto& [index, value] : changes)
     if (Status s = send_param(c, index, value); !s) return s;
   c.set_profile(std::move(next));
-  c.profile_sha256 = file_sha256_hex(path);
   c.out() << "profile " << path << ": " << changes.size() << " value(s) changed\n";
   return Status::Ok();
 }

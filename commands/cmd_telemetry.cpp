@@ -114,7 +114,7 @@ Result<int> start_telemetry_stream(Context& c, std::span<const std::string_view>
     provenance.rate_Hz = config.rate_Hz;
     provenance.fields = config.fields;
     provenance.profile = &c.profile();
-    provenance.profile_sha256 = c.profile_sha256;
+    provenance.profile_sha256 = c.profile().source_sha256;
     provenance.seed = c.seed();
     provenance.calibration = c.calibration_values();
     provenance.start_wall_time = c.start_wall_time;

@@ -106,9 +106,6 @@ class Context {
   std::string start_wall_time;
   /// Path of the profile file the session started from.
   std::string profile_path;
-  /// SHA-256 of the profile file as loaded (at start or by `profile load`), hex; empty
-  /// when unknown.
-  std::string profile_sha256;
 
   // --- simulated subject and protocol state ----------------------------------
   /// Task library of `sim task` and `trial` (null: none loaded; the commands refuse).

@@ -13,7 +13,7 @@
 #include "commands/context.hpp"
 #include "commands/progress.hpp"
 #include "commands/protocol_commands.hpp"
-#include "commands/protocol_sha256.hpp"
+#include "src/core/sha256.hpp"
 #include "commands/session.hpp"
 
 namespace exo {

@@ -28,7 +28,6 @@
 #include "commands/context.hpp"
 #include "commands/line_source.hpp"
 #include "commands/protocol_runner.hpp"
-#include "commands/protocol_sha256.hpp"
 #include "commands/registry.hpp"
 #include "commands/session.hpp"
 #include "commands/terminal.hpp"
@@ -289,7 +288,6 @@ int run_console(const Options& options) {
   Context context(loop, writer, params, profile, check, options.seed);
   context.start_wall_time = wall_time_utc();
   context.profile_path = profile.source;
-  context.profile_sha256 = file_sha256_hex(profile.source);
   context.yes = options.yes;
   context.tasks = &*tasks;
   Registry registry;

@@ -1,6 +1,7 @@
 #include "src/config/profile.hpp"
 
 #include "src/core/number_text.hpp"
+#include "src/core/sha256.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -289,7 +290,10 @@ Result<Profile> load_profile(const std::string& path) {
   std::ostringstream text;
   text << file.rdbuf();
   if (file.bad()) return Status::Error(path + ": read error");
-  return parse_profile(text.str(), path);
+  const std::string bytes = text.str();
+  Result<Profile> profile = parse_profile(bytes, path);
+  if (profile.ok()) profile->source_sha256 = sha256_hex(bytes);
+  return profile;
 }
 
 double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) noexcept {

@@ -45,6 +45,7 @@ struct ProfileTable {
 struct Profile {
   std::string device;                           ///< "hpulse" or "flexos"
   std::string source;                           ///< path it came from (or "<builtin>")
+  std::string source_sha256;                    ///< SHA-256 of that file's bytes, hex (empty: not from a file)
   std::map<std::string, ProfileParam> params;   ///< by key, e.g. "algo.window_s"
   std::map<std::string, ProfileTable> tables;   ///< by key, e.g. "spring.shape"
   /// Calibration values a session saved with the profile (name -> value, the unit in

@@ -14,7 +14,7 @@
 
 #include "commands/builtin_commands.hpp"
 #include "commands/protocol_runner.hpp"
-#include "commands/protocol_sha256.hpp"
+#include "src/core/sha256.hpp"
 #include "commands/registry.hpp"
 
 namespace exo {

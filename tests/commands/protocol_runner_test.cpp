@@ -16,7 +16,7 @@
 
 #include "commands/builtin_commands.hpp"
 #include "commands/context.hpp"
-#include "commands/protocol_sha256.hpp"
+#include "src/core/sha256.hpp"
 #include "tests/commands/capture_sink.hpp"
 #include "tests/commands/fake_rig.hpp"
 

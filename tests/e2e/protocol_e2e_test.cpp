@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "commands/protocol_parser.hpp"
-#include "commands/protocol_sha256.hpp"
+#include "src/core/sha256.hpp"
 #include "src/core/number_text.hpp"
 #include "tests/e2e/exoctl_runner.hpp"
 

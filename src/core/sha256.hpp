@@ -10,8 +10,4 @@ namespace exo {
 /// The SHA-256 digest of `bytes` as 64 lowercase hex digits.
 std::string sha256_hex(std::string_view bytes);
 
-/// The SHA-256 digest of the file at `path`, as sha256_hex(); empty when it cannot be
-/// read.
-std::string file_sha256_hex(const std::string& path);
-
 }  // namespace exo

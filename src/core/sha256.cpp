@@ -1,9 +1,7 @@
-#include "commands/protocol_sha256.hpp"
+#include "src/core/sha256.hpp"
 
 #include <array>
 #include <cstdint>
-#include <fstream>
-#include <sstream>
 
 namespace exo {
 namespace {
@@ -73,15 +71,6 @@ std::string sha256_hex(std::string_view bytes) {
   for (uint32_t word : h)
     for (int shift = 28; shift >= 0; shift -= 4) hex.push_back(kHex[(word >> shift) & 0xF]);
   return hex;
-}
-
-std::string file_sha256_hex(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return {};
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  if (file.bad()) return {};
-  return sha256_hex(bytes.str());
 }
 
 }  // namespace exo
